@@ -1,0 +1,9 @@
+add_executable(eyesim
+  main.cpp
+  args.cpp
+  output.cpp
+  cmd_model.cpp
+  cmd_statics.cpp
+  cmd_validate.cpp)
+target_link_libraries(eyesim PRIVATE eyesim_engine nlohmann_json::nlohmann_json)
+target_compile_options(eyesim PRIVATE ${EYESIM_WARNINGS})

@@ -1,0 +1,51 @@
+// eyesim validate: the validation table (quantity, ours, published, source, tolerance, pass).
+#include <cstdio>
+
+#include "commands.hpp"
+#include "eyesim/engine/validation.hpp"
+#include "output.hpp"
+
+namespace eyesim::cli {
+namespace {
+
+constexpr const char* kHelp = R"(Usage: eyesim validate [--model NAME|FILE] [--json]
+
+Runs every validation check that exists and prints one row per check: the quantity, our
+value, the reference value with its source, the tolerance and pass/fail.
+Exit codes: 0 all pass, 1 at least one fails, 2 bad input.
+)";
+
+}  // namespace
+
+int run_validate(const Argv& argv) {
+  const Args args(argv, {"--model"}, {"--json"});
+  if (args.flag("--help")) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
+  const OculomotorModel model = load_model_option(args);
+  const std::vector<ValidationRow> rows = run_engine_validation(model);
+  int failures = 0;
+  nlohmann::json j = nlohmann::json::array();
+  for (const ValidationRow& r : rows) {
+    failures += r.pass ? 0 : 1;
+    j.push_back({{"id", r.id}, {"quantity", r.quantity}, {"unit", r.unit}, {"ours", r.ours},
+                 {"reference", r.reference}, {"tolerance", r.tolerance}, {"source", r.source},
+                 {"pass", r.pass}, {"note", r.note}});
+  }
+  if (args.flag("--json")) {
+    std::printf("%s\n", nlohmann::json{{"model", model.name}, {"rows", j}, {"failures", failures}}.dump(2).c_str());
+  } else {
+    std::printf("validation of model %s\n\n", model.name.c_str());
+    std::printf("%-44s %12s %12s %10s  %-4s  %s\n", "quantity", "ours", "reference", "tolerance", "", "source");
+    for (const ValidationRow& r : rows) {
+      std::printf("%-44s %12.4g %12.4g %10.3g  %-4s  %s\n", (r.quantity + " [" + r.unit + "]").c_str(), r.ours,
+                  r.reference, r.tolerance, r.pass ? "pass" : "FAIL", r.source.c_str());
+    }
+    std::printf("\n%zu checks, %d failed\n", rows.size(), failures);
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace eyesim::cli

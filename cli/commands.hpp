@@ -1,0 +1,15 @@
+#pragma once
+// One function per subcommand (cmd_*.cpp). Each returns the process exit code: 0 success,
+// 1 computation failed, 2 bad usage or input (InputError, turned into a message by main).
+#include <string>
+#include <vector>
+
+namespace eyesim::cli {
+
+using Argv = std::vector<std::string>;
+
+int run_model(const Argv& args);
+int run_statics(const Argv& args);
+int run_validate(const Argv& args);
+
+}  // namespace eyesim::cli

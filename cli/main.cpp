@@ -1,0 +1,63 @@
+// The `eyesim` executable: dispatches to one subcommand per file (DESIGN.md §5).
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "eyesim/engine/errors.hpp"
+#include "eyesim/engine/version.hpp"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const eyesim::cli::Argv&);
+};
+
+constexpr Command kCommands[] = {
+    {"model", "show a model's muscle table and primary-position values (model show)", eyesim::cli::run_model},
+    {"statics", "static equilibrium of one eye for given muscle activations", eyesim::cli::run_statics},
+    {"validate", "run the validation checks against published data", eyesim::cli::run_validate},
+};
+
+void print_help() {
+  std::printf(
+      "eyesim %s - biomechanics of eye movements and strabismus\n\n"
+      "Usage: eyesim <command> [options]     eyesim <command> --help for its options\n\n"
+      "Commands:\n",
+      eyesim::version_string());
+  for (const Command& c : kCommands) std::printf("  %-10s %s\n", c.name, c.summary);
+  std::printf(
+      "\nOptions:\n  --help      this text\n  --version   print the version\n\n"
+      "Exit codes: 0 success, 1 computation failed, 2 bad usage or input.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    print_help();
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    std::printf("eyesim %s\n", eyesim::version_string());
+    return 0;
+  }
+  for (const Command& c : kCommands) {
+    if (args[0] != c.name) continue;
+    try {
+      return c.run(eyesim::cli::Argv(args.begin() + 1, args.end()));
+    } catch (const eyesim::InputError& e) {
+      std::fprintf(stderr, "eyesim %s: error: %s\n", c.name, e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "eyesim %s: failed: %s\n", c.name, e.what());
+      return 1;
+    }
+  }
+  std::fprintf(stderr, "eyesim: error: unknown command \"%s\" (see eyesim --help)\n", args[0].c_str());
+  return 2;
+}

@@ -1,0 +1,111 @@
+#include "output.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "eyesim/engine/errors.hpp"
+#include "eyesim/engine/model_io.hpp"
+#include "eyesim/engine/units.hpp"
+
+namespace eyesim::cli {
+
+MuscleActivations parse_activations(const std::string& text, const std::string& option) {
+  MuscleActivations a;
+  std::set<Muscle> seen;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    const std::string token = text.substr(start, end - start);
+    const size_t eq = token.find('=');
+    if (eq == std::string::npos)
+      throw InputError(option, "expected MUSCLE=VALUE, got \"" + token + "\"");
+    const std::string name = token.substr(0, eq), value = token.substr(eq + 1);
+    const auto m = muscle_from_name(name);
+    if (!m) throw InputError(option, "unknown muscle \"" + name + "\" (use LR, MR, SR, IR, SO, IO)");
+    if (seen.count(*m)) throw InputError(option, "muscle " + name + " given twice");
+    double x;
+    try {
+      size_t used = 0;
+      x = std::stod(value, &used);
+      if (used != value.size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw InputError(option, name + " must be a number, got \"" + value + "\"");
+    }
+    if (!(x >= 0 && x <= 1)) throw InputError(option, name + " must be in [0, 1], got " + value);
+    a[*m] = x;
+    seen.insert(*m);
+    start = end + 1;
+  }
+  for (Muscle m : kAllMuscles)
+    if (!seen.count(m)) throw InputError(option, "missing muscle " + std::string(muscle_name(m)));
+  return a;
+}
+
+OculomotorModel load_model_option(const Args& args) { return load_model(args.value_or("--model", "")); }
+
+Side parse_side_option(const Args& args, bool required) {
+  const auto v = args.value("--eye");
+  if (!v) {
+    if (required) throw InputError("--eye", "is required (right or left)");
+    return Side::Right;
+  }
+  const auto s = side_from_name(*v);
+  if (!s) throw InputError("--eye", "must be right or left, got \"" + *v + "\"");
+  return *s;
+}
+
+nlohmann::json muscle_state_json(const MuscleState& s) {
+  const Vec3 r = s.path.moment_arm_O * 1e3;
+  return {{"activation", s.activation},
+          {"tension_g", units::N_to_gf(s.tension.tension)},
+          {"tension_N", s.tension.tension},
+          {"path_length_mm", units::m_to_mm(s.path.length)},
+          {"l_norm", s.tension.norm_fiber_length},
+          {"passive_force_norm", s.tension.passive_force},
+          {"active_force_length", s.tension.active_force_length},
+          {"moment_arm_mm", {r.x(), r.y(), r.z()}},
+          {"wraps", s.path.wraps},
+          {"arc_of_contact_deg", units::rad_to_deg(s.path.arc_of_contact)}};
+}
+
+nlohmann::json equilibrium_json(const OculomotorModel& model, Side side, const EquilibriumResult& r) {
+  using units::rad_to_deg;
+  nlohmann::json muscles = nlohmann::json::object();
+  for (Muscle m : kAllMuscles) muscles[std::string(muscle_name(m))] = muscle_state_json(r.muscles[m]);
+  return {{"eye", std::string(side_name(side))},
+          {"model", model.name},
+          {"status", std::string(status_name(r.status))},
+          {"iterations", r.iterations},
+          {"residual_Nm", r.residual},
+          {"stable", r.stable},
+          {"pose",
+           {{"h", rad_to_deg(r.pose.h)},
+            {"v", rad_to_deg(r.pose.v)},
+            {"t", rad_to_deg(r.pose.t)},
+            {"az", rad_to_deg(r.gaze.az)},
+            {"el", rad_to_deg(r.gaze.el)}}},
+          {"tissue", {{"angle_deg", rad_to_deg(r.tissue.angle)},
+                      {"torque_Nm", r.tissue.torque_magnitude}}},
+          {"muscles", muscles}};
+}
+
+std::string fixed(double x, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
+  return buf;
+}
+
+}  // namespace eyesim::cli
+
+namespace eyesim::cli {
+void require_finite_json(const nlohmann::json& j, const std::string& path) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>()))
+    throw NonFiniteError("non-finite value at " + (path.empty() ? std::string("(top)") : path));
+  if (j.is_object())
+    for (auto it = j.begin(); it != j.end(); ++it)
+      require_finite_json(it.value(), path.empty() ? it.key() : path + "." + it.key());
+  if (j.is_array())
+    for (size_t i = 0; i < j.size(); ++i) require_finite_json(j[i], path + "[" + std::to_string(i) + "]");
+}
+}  // namespace eyesim::cli

@@ -1,0 +1,38 @@
+#pragma once
+// Conversions shared by the subcommands: parsing activation lists, loading the --model, and the
+// JSON/text forms of engine results in clinical units (mm, g, deg).
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "args.hpp"
+#include "eyesim/engine/errors.hpp"
+#include "eyesim/engine/eye_model.hpp"
+#include "eyesim/engine/statics.hpp"
+
+namespace eyesim::cli {
+
+/// Parses "LR=0.2,MR=0.2,SR=0.1,IR=0.1,SO=0.1,IO=0.1": every muscle exactly once, values in
+/// [0, 1]. Throws InputError(option, ...) naming the muscle or token at fault.
+MuscleActivations parse_activations(const std::string& text, const std::string& option);
+
+/// The model named by --model (built-in name or file), default model if absent.
+OculomotorModel load_model_option(const Args& args);
+
+/// Side from --eye (required if `required`, else default right).
+Side parse_side_option(const Args& args, bool required);
+
+/// JSON of one muscle's state in clinical units (the `muscles.<M>` object of `statics --json`).
+nlohmann::json muscle_state_json(const MuscleState& s);
+/// The whole `statics --json` document.
+nlohmann::json equilibrium_json(const OculomotorModel& model, Side side, const EquilibriumResult& r);
+
+/// Rounds to a fixed number of decimals for printing (JSON keeps full precision).
+std::string fixed(double x, int decimals);
+
+}  // namespace eyesim::cli
+
+namespace eyesim::cli {
+/// Throws NonFiniteError naming the JSON path of the first NaN/inf number in `j` (nothing that is
+/// not finite may be printed as a result).
+void require_finite_json(const nlohmann::json& j, const std::string& path = "");
+}  // namespace eyesim::cli

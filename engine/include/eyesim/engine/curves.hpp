@@ -1,0 +1,51 @@
+#pragma once
+/// Smooth segmented curves built from quintic Bézier "corners", the curve family of Millard et
+/// al. 2013 (OpenSim's SmoothSegmentedFunction; docs/model.md §Muscle curves).
+///
+/// A curve is C1-continuous, made of segments whose x(u) is monotone on u in [0, 1]; y(x) is found
+/// by solving x(u) = x (safeguarded Newton) and evaluating y(u). Outside [x_begin, x_end] it is
+/// extended linearly with the end value and slope, as OpenSim does.
+#include <array>
+#include <vector>
+
+namespace eyesim {
+
+/// A curve value and its first derivative dy/dx.
+struct CurveValue {
+  double y = 0;
+  double dydx = 0;
+};
+
+/// One corner of a curve: from (x0, y0) with slope dydx0 to (x1, y1) with slope dydx1;
+/// curviness in [0, 1] (OpenSim's user curviness; mapped to the control-point factor 0.1 + 0.8·c).
+struct CornerSpec {
+  double x0, y0, dydx0, x1, y1, dydx1, curviness;
+};
+
+class SmoothSegmentedCurve {
+ public:
+  SmoothSegmentedCurve() = default;
+  /// Builds the curve from consecutive corners (corner i ends where corner i+1 begins).
+  /// Throws std::invalid_argument if a corner is not a convex "C" shape (its end tangents do not
+  /// meet between the end points), which would make x(u) non-monotone.
+  explicit SmoothSegmentedCurve(const std::vector<CornerSpec>& corners);
+
+  /// y(x) and dy/dx. Cost: a few Horner evaluations of two quintics; no allocation; thread-safe.
+  CurveValue evaluate(double x) const;
+  double operator()(double x) const { return evaluate(x).y; }
+
+  double x_begin() const { return segments_.front().x_first; }
+  double x_end() const { return segments_.back().x_last; }
+  bool empty() const { return segments_.empty(); }
+
+ private:
+  struct Segment {
+    std::array<double, 6> xc, yc;  ///< power-basis coefficients of x(u), y(u)
+    double x_first, x_last;
+  };
+  double solve_u(const Segment& s, double x) const;
+  std::vector<Segment> segments_;
+  double y_begin_ = 0, slope_begin_ = 0, y_end_ = 0, slope_end_ = 0;
+};
+
+}  // namespace eyesim

@@ -1,0 +1,36 @@
+#pragma once
+/// Errors that travel with the call (STYLE.md §5): bad user input throws InputError naming where
+/// the input was wrong; a solver that does not converge returns a status instead.
+#include <stdexcept>
+#include <string>
+
+namespace eyesim {
+
+/// Bad input from a file, the command line or an HTTP body. `where()` is the JSON path
+/// ("muscles.SO.optimal_fiber_length_mm") or the argument name ("--activation"); `what()` is
+/// the full message "<where>: <reason>". The CLI maps it to exit code 2, the server to HTTP 4xx.
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string where, const std::string& reason)
+      : std::runtime_error(where.empty() ? reason : where + ": " + reason),
+        where_(std::move(where)),
+        reason_(reason) {}
+  const std::string& where() const { return where_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string where_;
+  std::string reason_;
+};
+
+/// A non-finite number about to leave the engine. Thrown by require_finite(); it means a bug or an
+/// unguarded solver failure, and must never be turned into a chart or report.
+class NonFiniteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws NonFiniteError naming `quantity` if `x` is NaN or infinite; returns x otherwise.
+double require_finite(double x, const char* quantity);
+
+}  // namespace eyesim

@@ -1,0 +1,86 @@
+#pragma once
+/// The immutable parameters of the oculomotor plant (DESIGN.md §1, STYLE.md §2): plain data,
+/// loaded from a model file (model_io.hpp), SI units inside, one EyeModel per eye. A clinical edit
+/// is a function from model to model; solvers take `const EyeModel&` and keep no state.
+#include <string>
+#include <vector>
+
+#include "eyesim/engine/frames.hpp"
+#include "eyesim/engine/muscle_curves.hpp"
+#include "eyesim/engine/muscles.hpp"
+
+namespace eyesim {
+
+/// The four Millard curves of one muscle, built from its curve parameters by finalize_eye_model().
+struct MuscleCurves {
+  SmoothSegmentedCurve active_force_length;   ///< f_L(l/l_opt)
+  SmoothSegmentedCurve passive_force_length;  ///< f_PE(l/l_opt)
+  SmoothSegmentedCurve force_velocity;        ///< f_V(v/(v_max·l_opt)), v < 0 shortening
+  SmoothSegmentedCurve tendon_force_length;   ///< f_T(l_t/l_ts), used only with an elastic tendon
+};
+
+/// One extraocular muscle (docs/model.md §Muscle path, §Hill muscle).
+struct MuscleParameters {
+  Vec3 p_OOri = Vec3::Zero();  ///< origin [m], orbit frame O (head-fixed)
+  Vec3 p_OPul = Vec3::Zero();  ///< pulley (passive, a fixed via point) [m], O
+  Vec3 p_EIns = Vec3::Zero();  ///< insertion [m], eye frame E (globe-fixed)
+  double max_isometric_force = 0;       ///< F_max [N]
+  double optimal_fiber_length = 0;      ///< l_opt [m]
+  double tendon_slack_length = 0;       ///< l_ts [m]
+  double max_contraction_velocity = 0;  ///< v_max [l_opt/s]
+  double activation_cap = 1.0;          ///< upper bound of the activation, in (0, 1]
+  bool rigid_tendon = true;             ///< false: elastic tendon (dynamics only)
+  ActiveForceLengthParams active_force_length;
+  PassiveForceLengthParams passive_force_length;
+  ForceVelocityParams force_velocity;
+  TendonForceLengthParams tendon_force_length;
+  MuscleCurves curves;  ///< derived from the four parameter sets above
+};
+
+/// Passive orbital tissue (seed eq. 3 with the cubic term): restoring torque of magnitude
+/// k_linear·e + k_cubic·e³ about the rotation axis, e = rotation angle from primary [rad].
+struct OrbitalTissueParameters {
+  double k_linear = 0;   ///< [N·m/rad]
+  double k_cubic = 0;    ///< [N·m/rad³]
+  double viscosity = 0;  ///< [N·m·s/rad], used by dynamics only
+};
+
+/// One eye. Geometry is expressed in this eye's O/E frames (frames.hpp); the left eye's points
+/// are the mirror images of the right eye's.
+struct EyeModel {
+  Side side = Side::Right;
+  double globe_radius = 0;  ///< [m], also the wrap sphere of every muscle
+  double globe_mass = 0;    ///< [kg]
+  PerMuscle<MuscleParameters> muscles;
+  OrbitalTissueParameters tissue;
+  double activation_time_constant = 0;    ///< [s]
+  double deactivation_time_constant = 0;  ///< [s]
+
+  const MuscleParameters& muscle(Muscle m) const { return muscles[m]; }
+};
+
+/// Both eyes and the head geometry, as loaded from one model file.
+struct OculomotorModel {
+  std::string name;         ///< e.g. "openeyesim-2016"
+  std::string description;  ///< one line, from the file
+  std::string source;       ///< where it was loaded from ("built-in" or a path)
+  double interpupillary_distance = 0;  ///< [m]; eye centres at (±IPD/2, 0, 0) in H
+  EyeModel right, left;
+  std::vector<std::string> notes;  ///< documented oddities and loader adjustments, for display
+  /// Whole path lengths at primary position as published with the model [m] (the seed's Table 1
+  /// "Length" row); NaN where the file has none. Reference data for validation, never physics.
+  PerMuscle<double> published_path_length;
+
+  const EyeModel& eye(Side s) const { return s == Side::Right ? right : left; }
+  /// Position of the eye's globe centre (origin of its O frame) in H [m].
+  Vec3 p_HEye(Side s) const;
+};
+
+/// Rebuilds every muscle's curves from its parameters. Call after editing curve parameters.
+/// Throws std::invalid_argument if a parameter set violates the curve constraints.
+void build_muscle_curves(MuscleParameters& muscle);
+
+/// The left eye as the mirror image of `right` (every point x -> -x, side = Left).
+EyeModel mirror_eye_model(const EyeModel& right);
+
+}  // namespace eyesim

@@ -1,0 +1,29 @@
+#pragma once
+/// Hill-type muscle with a rigid tendon, Millard 2012 curves (docs/model.md §Hill muscle):
+///   l~ = max(L - l_ts, l_min) / l_opt,   v~ = dL/dt / (v_max·l_opt),
+///   T  = F_max·(a·f_L(l~)·f_V(v~) + f_PE(l~)) >= 0,
+/// where L is the path length, l_min = min_norm_active_fiber_length·l_opt (below it the rigid
+/// tendon buckles, as in OpenSim's Millard2012EquilibriumMuscle) and a the activation.
+#include "eyesim/engine/eye_model.hpp"
+
+namespace eyesim {
+
+/// Tension of one muscle and what it is made of. Filled by compute_muscle_tension().
+struct MuscleTension {
+  double tension = 0;             ///< T [N], along the path, >= 0
+  double dtension_dlength = 0;    ///< ∂T/∂L at fixed activation and velocity [N/m]
+  double dtension_dactivation = 0;///< ∂T/∂a [N]
+  double norm_fiber_length = 0;   ///< l~ = l_fibre / l_opt
+  double active_force_length = 0; ///< f_L(l~)
+  double passive_force = 0;       ///< f_PE(l~)
+  double force_velocity = 1;      ///< f_V(v~)
+  bool buckled = false;           ///< path shorter than l_ts + l_min: fibre held at l_min
+};
+
+/// T for path length `path_length` [m], activation `a` (dimensionless, not checked here) and
+/// path lengthening speed `lengthening_speed` [m/s] (0 in statics; negative = shortening).
+/// Pure function; thread-safe; no allocation.
+MuscleTension compute_muscle_tension(const MuscleParameters& muscle, double path_length,
+                                     double a, double lengthening_speed = 0);
+
+}  // namespace eyesim

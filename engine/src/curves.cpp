@@ -1,0 +1,105 @@
+#include "eyesim/engine/curves.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace eyesim {
+namespace {
+
+// Control points of a quintic Bézier corner (Millard's calcQuinticBezierCornerControlPoints,
+// reference/model-physics.md §2.1): the end tangents meet at C; the inner control points sit at
+// fraction c of the way from each end towards C, doubled to make the curve C2 at its ends.
+void corner_control_points(const CornerSpec& k, std::array<double, 6>& X, std::array<double, 6>& Y) {
+  const double c = 0.1 + 0.8 * k.curviness;
+  double xC;
+  if (std::abs(k.dydx0 - k.dydx1) > std::sqrt(std::numeric_limits<double>::epsilon())) {
+    xC = (k.y1 - k.y0 - k.x1 * k.dydx1 + k.x0 * k.dydx0) / (k.dydx0 - k.dydx1);
+  } else {
+    xC = 0.5 * (k.x0 + k.x1);
+  }
+  const double yC = (xC - k.x1) * k.dydx1 + k.y1;
+  const double d01 = (k.x1 - k.x0) * (k.x1 - k.x0) + (k.y1 - k.y0) * (k.y1 - k.y0);
+  const double d0c = (xC - k.x0) * (xC - k.x0) + (yC - k.y0) * (yC - k.y0);
+  const double d1c = (xC - k.x1) * (xC - k.x1) + (yC - k.y1) * (yC - k.y1);
+  if (!(d01 > d0c && d01 > d1c) || !(xC >= k.x0 && xC <= k.x1)) {
+    throw std::invalid_argument("curve corner from x = " + std::to_string(k.x0) + " to x = " +
+                                std::to_string(k.x1) + " is not C-shaped (check its slopes)");
+  }
+  const double x0m = k.x0 + c * (xC - k.x0), y0m = k.y0 + c * (yC - k.y0);
+  const double x1m = k.x1 + c * (xC - k.x1), y1m = k.y1 + c * (yC - k.y1);
+  X = {k.x0, x0m, x0m, x1m, x1m, k.x1};
+  Y = {k.y0, y0m, y0m, y1m, y1m, k.y1};
+}
+
+// Bernstein control points of degree 5 to power-basis coefficients a_k of sum a_k u^k.
+std::array<double, 6> to_power_basis(const std::array<double, 6>& P) {
+  // a_k = C(5,k) * sum_{i<=k} (-1)^(k-i) C(k,i) P_i
+  static constexpr int binom[6][6] = {{1, 0, 0, 0, 0, 0},  {1, 1, 0, 0, 0, 0},
+                                      {1, 2, 1, 0, 0, 0},  {1, 3, 3, 1, 0, 0},
+                                      {1, 4, 6, 4, 1, 0},  {1, 5, 10, 10, 5, 1}};
+  std::array<double, 6> a{};
+  for (int k = 0; k < 6; ++k) {
+    double sum = 0;
+    for (int i = 0; i <= k; ++i) sum += (((k - i) % 2) ? -1.0 : 1.0) * binom[k][i] * P[i];
+    a[k] = binom[5][k] * sum;
+  }
+  return a;
+}
+
+inline double horner(const std::array<double, 6>& a, double u) {
+  return ((((a[5] * u + a[4]) * u + a[3]) * u + a[2]) * u + a[1]) * u + a[0];
+}
+inline double horner_d1(const std::array<double, 6>& a, double u) {
+  return (((5 * a[5] * u + 4 * a[4]) * u + 3 * a[3]) * u + 2 * a[2]) * u + a[1];
+}
+
+}  // namespace
+
+SmoothSegmentedCurve::SmoothSegmentedCurve(const std::vector<CornerSpec>& corners) {
+  if (corners.empty()) throw std::invalid_argument("a curve needs at least one corner");
+  for (const CornerSpec& k : corners) {
+    std::array<double, 6> X, Y;
+    corner_control_points(k, X, Y);
+    segments_.push_back({to_power_basis(X), to_power_basis(Y), k.x0, k.x1});
+  }
+  y_begin_ = corners.front().y0;
+  slope_begin_ = corners.front().dydx0;
+  y_end_ = corners.back().y1;
+  slope_end_ = corners.back().dydx1;
+}
+
+double SmoothSegmentedCurve::solve_u(const Segment& s, double x) const {
+  // x(u) is increasing on [0, 1]; Newton from the linear guess, falling back to bisection
+  // whenever a step would leave the bracket. Converges to |x(u) - x| ~ 1e-15 in 3-5 steps.
+  double lo = 0, hi = 1;
+  double u = (x - s.x_first) / (s.x_last - s.x_first);
+  for (int it = 0; it < 60; ++it) {
+    const double f = horner(s.xc, u) - x;
+    if (std::abs(f) <= 1e-15 * (1.0 + std::abs(x))) break;
+    if (f > 0) hi = u; else lo = u;
+    const double d = horner_d1(s.xc, u);
+    double next = d > 0 ? u - f / d : -1.0;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - u) < 1e-16) { u = next; break; }
+    u = next;
+  }
+  return u;
+}
+
+CurveValue SmoothSegmentedCurve::evaluate(double x) const {
+  if (x <= segments_.front().x_first) return {y_begin_ + slope_begin_ * (x - x_begin()), slope_begin_};
+  if (x >= segments_.back().x_last) return {y_end_ + slope_end_ * (x - x_end()), slope_end_};
+  const Segment* s = &segments_.front();
+  for (const Segment& seg : segments_) {
+    if (x <= seg.x_last) { s = &seg; break; }
+  }
+  const double u = solve_u(*s, x);
+  const double dxdu = horner_d1(s->xc, u);
+  const double dydu = horner_d1(s->yc, u);
+  return {horner(s->yc, u), dxdu > 0 ? dydu / dxdu : 0.0};
+}
+
+}  // namespace eyesim

@@ -1,0 +1,100 @@
+#pragma once
+// A thin reader over nlohmann::json that remembers the JSON path of every value it hands out, so
+// every validation failure can name the field (STYLE.md §5). Private to the engine sources.
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "eyesim/engine/errors.hpp"
+#include "eyesim/engine/frames.hpp"
+
+namespace eyesim::detail {
+
+class JsonObject {
+ public:
+  JsonObject(const nlohmann::json& j, std::string path) : j_(j), path_(std::move(path)) {
+    if (!j_.is_object()) throw InputError(path_.empty() ? "(top level)" : path_, "must be a JSON object");
+  }
+  std::string child_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  bool has(const std::string& key) const { return j_.contains(key); }
+  const std::string& path() const { return path_; }
+
+  /// Rejects keys outside `allowed` (catches typos such as "optimal_fibre_length_mm").
+  void allow_only(const std::set<std::string>& allowed) const {
+    for (auto it = j_.begin(); it != j_.end(); ++it)
+      if (!allowed.count(it.key())) throw InputError(child_path(it.key()), "unknown field");
+  }
+
+  JsonObject object(const std::string& key) const {
+    require(key);
+    return JsonObject(j_.at(key), child_path(key));
+  }
+  double number(const std::string& key) const {
+    require(key);
+    const auto& v = j_.at(key);
+    if (!v.is_number()) throw InputError(child_path(key), "must be a number");
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) throw InputError(child_path(key), "must be finite");
+    return x;
+  }
+  double number_or(const std::string& key, double fallback) const {
+    return has(key) ? number(key) : fallback;
+  }
+  double positive(const std::string& key) const {
+    const double x = number(key);
+    if (!(x > 0)) throw InputError(child_path(key), "must be > 0, got " + fmt(x));
+    return x;
+  }
+  double non_negative(const std::string& key) const {
+    const double x = number(key);
+    if (!(x >= 0)) throw InputError(child_path(key), "must be >= 0, got " + fmt(x));
+    return x;
+  }
+  double in_range(const std::string& key, double lo, double hi) const {
+    const double x = number(key);
+    if (!(x >= lo && x <= hi))
+      throw InputError(child_path(key), "must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(x));
+    return x;
+  }
+  std::string string(const std::string& key) const {
+    require(key);
+    const auto& v = j_.at(key);
+    if (!v.is_string()) throw InputError(child_path(key), "must be a string");
+    return v.get<std::string>();
+  }
+  std::string string_or(const std::string& key, const std::string& fallback) const {
+    return has(key) ? string(key) : fallback;
+  }
+  bool boolean_or(const std::string& key, bool fallback) const {
+    if (!has(key)) return fallback;
+    const auto& v = j_.at(key);
+    if (!v.is_boolean()) throw InputError(child_path(key), "must be true or false");
+    return v.get<bool>();
+  }
+  Vec3 vec3(const std::string& key) const {
+    require(key);
+    const auto& v = j_.at(key);
+    if (!v.is_array() || v.size() != 3) throw InputError(child_path(key), "must be an array of 3 numbers");
+    Vec3 out;
+    for (int i = 0; i < 3; ++i) {
+      if (!v[i].is_number()) throw InputError(child_path(key) + "[" + std::to_string(i) + "]", "must be a number");
+      out[i] = v[i].get<double>();
+      if (!std::isfinite(out[i])) throw InputError(child_path(key) + "[" + std::to_string(i) + "]", "must be finite");
+    }
+    return out;
+  }
+  static std::string fmt(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return buf;
+  }
+
+ private:
+  void require(const std::string& key) const {
+    if (!j_.contains(key)) throw InputError(child_path(key), "is missing");
+  }
+  const nlohmann::json& j_;
+  std::string path_;
+};
+
+}  // namespace eyesim::detail

@@ -1,0 +1,232 @@
+#include "eyesim/engine/model_io.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "embedded_models.hpp"
+#include "eyesim/engine/units.hpp"
+#include "json_reader.hpp"
+
+namespace eyesim {
+namespace {
+
+using detail::JsonObject;
+using nlohmann::json;
+
+// Insertions this close inside the globe are taken as rounding in the published table and moved
+// radially onto the surface (the seed's LR insertion is 11.994 mm from the centre of a 12 mm globe).
+constexpr double kInsertionProjectionTolerance = 0.05e-3;  // m
+
+void read_active_fl(const JsonObject& o, ActiveForceLengthParams& p) {
+  o.allow_only({"min_norm_active_fiber_length", "transition_norm_fiber_length",
+                "max_norm_active_fiber_length", "shallow_ascending_slope", "minimum_value"});
+  p.min_norm_active_fiber_length = o.number_or("min_norm_active_fiber_length", p.min_norm_active_fiber_length);
+  p.transition_norm_fiber_length = o.number_or("transition_norm_fiber_length", p.transition_norm_fiber_length);
+  p.max_norm_active_fiber_length = o.number_or("max_norm_active_fiber_length", p.max_norm_active_fiber_length);
+  p.shallow_ascending_slope = o.number_or("shallow_ascending_slope", p.shallow_ascending_slope);
+  p.minimum_value = o.number_or("minimum_value", p.minimum_value);
+}
+void read_passive_fl(const JsonObject& o, PassiveForceLengthParams& p) {
+  o.allow_only({"strain_at_zero_force", "strain_at_one_norm_force", "stiffness_at_one_norm_force",
+                "stiffness_at_low_force", "curviness"});
+  p.strain_at_zero_force = o.number_or("strain_at_zero_force", p.strain_at_zero_force);
+  p.strain_at_one_norm_force = o.number_or("strain_at_one_norm_force", p.strain_at_one_norm_force);
+  p.stiffness_at_one_norm_force = o.number_or("stiffness_at_one_norm_force", p.stiffness_at_one_norm_force);
+  p.stiffness_at_low_force = o.number_or("stiffness_at_low_force", p.stiffness_at_low_force);
+  p.curviness = o.number_or("curviness", p.curviness);
+}
+void read_fv(const JsonObject& o, ForceVelocityParams& p) {
+  o.allow_only({"concentric_slope_at_vmax", "concentric_slope_near_vmax", "isometric_slope",
+                "eccentric_slope_at_vmax", "eccentric_slope_near_vmax",
+                "max_eccentric_velocity_force_multiplier", "concentric_curviness", "eccentric_curviness"});
+  p.concentric_slope_at_vmax = o.number_or("concentric_slope_at_vmax", p.concentric_slope_at_vmax);
+  p.concentric_slope_near_vmax = o.number_or("concentric_slope_near_vmax", p.concentric_slope_near_vmax);
+  p.isometric_slope = o.number_or("isometric_slope", p.isometric_slope);
+  p.eccentric_slope_at_vmax = o.number_or("eccentric_slope_at_vmax", p.eccentric_slope_at_vmax);
+  p.eccentric_slope_near_vmax = o.number_or("eccentric_slope_near_vmax", p.eccentric_slope_near_vmax);
+  p.max_eccentric_velocity_force_multiplier =
+      o.number_or("max_eccentric_velocity_force_multiplier", p.max_eccentric_velocity_force_multiplier);
+  p.concentric_curviness = o.number_or("concentric_curviness", p.concentric_curviness);
+  p.eccentric_curviness = o.number_or("eccentric_curviness", p.eccentric_curviness);
+}
+void read_tendon(const JsonObject& o, TendonForceLengthParams& p) {
+  o.allow_only({"strain_at_one_norm_force", "stiffness_at_one_norm_force", "norm_force_at_toe_end", "curviness"});
+  p.strain_at_one_norm_force = o.number_or("strain_at_one_norm_force", p.strain_at_one_norm_force);
+  p.stiffness_at_one_norm_force = o.number_or("stiffness_at_one_norm_force", p.stiffness_at_one_norm_force);
+  p.norm_force_at_toe_end = o.number_or("norm_force_at_toe_end", p.norm_force_at_toe_end);
+  p.curviness = o.number_or("curviness", p.curviness);
+}
+
+// Curve parameters: the file's "curves" block, then a muscle's own "curves" block on top.
+void read_curves(const JsonObject& o, MuscleParameters& m) {
+  o.allow_only({"active_force_length", "passive_force_length", "force_velocity",
+                "tendon_force_length", "rigid_tendon", "provenance"});
+  if (o.has("active_force_length")) read_active_fl(o.object("active_force_length"), m.active_force_length);
+  if (o.has("passive_force_length")) read_passive_fl(o.object("passive_force_length"), m.passive_force_length);
+  if (o.has("force_velocity")) read_fv(o.object("force_velocity"), m.force_velocity);
+  if (o.has("tendon_force_length")) read_tendon(o.object("tendon_force_length"), m.tendon_force_length);
+  m.rigid_tendon = o.boolean_or("rigid_tendon", m.rigid_tendon);
+}
+
+void build_curves_or_throw(MuscleParameters& m, const std::string& where) {
+  try {
+    build_muscle_curves(m);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(where, e.what());
+  }
+}
+
+// Closest distance from the globe centre (origin) to the segment a-b.
+double segment_clearance(const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double len2 = d.squaredNorm();
+  const double s = len2 > 0 ? std::clamp(-a.dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * d).norm();
+}
+
+std::string fmt_mm(double m) { return JsonObject::fmt(units::m_to_mm(m)) + " mm"; }
+
+}  // namespace
+
+OculomotorModel parse_model_json(std::string_view text, const std::string& source) {
+  json doc;
+  try {
+    doc = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    throw InputError(source, std::string("not valid JSON: ") + e.what());
+  }
+  const JsonObject top(doc, "");
+  top.allow_only({"schema", "name", "description", "source", "frame", "interpupillary_distance_mm",
+                  "globe", "orbital_tissue", "activation_dynamics", "max_shortening_speed_at_globe_deg_s",
+                  "max_shortening_speed_provenance", "curves", "muscles", "provenance", "notes"});
+  const std::string schema = top.string("schema");
+  if (schema != "eyesim.model/1")
+    throw InputError("schema", "must be \"eyesim.model/1\", got \"" + schema + "\"");
+
+  OculomotorModel model;
+  model.name = top.string("name");
+  if (model.name.empty()) throw InputError("name", "must not be empty");
+  model.description = top.string_or("description", "");
+  model.source = source;
+  model.interpupillary_distance = units::mm_to_m(top.in_range("interpupillary_distance_mm", 30, 100));
+
+  EyeModel eye;
+  eye.side = Side::Right;
+  const JsonObject globe = top.object("globe");
+  globe.allow_only({"radius_mm", "mass_g", "provenance"});
+  eye.globe_radius = units::mm_to_m(globe.in_range("radius_mm", 5, 20));
+  eye.globe_mass = units::g_to_kg(globe.positive("mass_g"));
+  const double R = eye.globe_radius;
+
+  // Seed eq. 3: P [g at the globe surface] = k_p·e + k_c·scale·e³, e in degrees. As a torque in
+  // SI: k_linear = k_p·gf·(180/π)·R, k_cubic = k_c·scale·gf·(180/π)³·R.
+  const JsonObject tissue = top.object("orbital_tissue");
+  tissue.allow_only({"k_p_g_per_deg", "k_c_g_per_deg3", "cubic_scale", "viscosity_Nms_per_rad", "provenance"});
+  const double deg = 180.0 / units::kPi;
+  eye.tissue.k_linear = tissue.non_negative("k_p_g_per_deg") * units::kGramForce * deg * R;
+  eye.tissue.k_cubic = tissue.non_negative("k_c_g_per_deg3") * tissue.positive("cubic_scale") *
+                       units::kGramForce * deg * deg * deg * R;
+  eye.tissue.viscosity = tissue.non_negative("viscosity_Nms_per_rad");
+
+  const JsonObject act = top.object("activation_dynamics");
+  act.allow_only({"activation_time_constant_ms", "deactivation_time_constant_ms", "provenance"});
+  eye.activation_time_constant = units::ms_to_s(act.positive("activation_time_constant_ms"));
+  eye.deactivation_time_constant = units::ms_to_s(act.positive("deactivation_time_constant_ms"));
+
+  const double w_max = units::deg_to_rad(top.positive("max_shortening_speed_at_globe_deg_s"));
+
+  MuscleParameters defaults;
+  if (top.has("curves")) read_curves(top.object("curves"), defaults);
+
+  const JsonObject muscles = top.object("muscles");
+  muscles.allow_only({"LR", "MR", "SR", "IR", "SO", "IO"});
+  for (Muscle mu : kAllMuscles) {
+    const std::string name(muscle_name(mu));
+    const JsonObject o = muscles.object(name);
+    o.allow_only({"origin_mm", "pulley_mm", "insertion_mm", "optimal_fiber_length_mm",
+                  "tendon_slack_length_mm", "max_isometric_force_g", "max_contraction_velocity_lopt_per_s",
+                  "activation_cap", "curves", "paper_length_mm", "note", "provenance"});
+    MuscleParameters m = defaults;
+    m.p_OOri = o.vec3("origin_mm") * 1e-3;
+    m.p_OPul = o.vec3("pulley_mm") * 1e-3;
+    m.p_EIns = o.vec3("insertion_mm") * 1e-3;
+    m.optimal_fiber_length = units::mm_to_m(o.positive("optimal_fiber_length_mm"));
+    m.tendon_slack_length = units::mm_to_m(o.non_negative("tendon_slack_length_mm"));
+    m.max_isometric_force = units::gf_to_N(o.positive("max_isometric_force_g"));
+    m.max_contraction_velocity = o.has("max_contraction_velocity_lopt_per_s")
+                                     ? o.positive("max_contraction_velocity_lopt_per_s")
+                                     : w_max * R / m.optimal_fiber_length;
+    if (o.has("activation_cap")) {
+      m.activation_cap = o.number("activation_cap");
+      if (!(m.activation_cap > 0 && m.activation_cap <= 1))
+        throw InputError(o.child_path("activation_cap"), "must be in (0, 1]");
+    }
+    if (o.has("curves")) read_curves(o.object("curves"), m);
+    build_curves_or_throw(m, o.has("curves") ? o.child_path("curves") : "curves");
+
+    // Geometry the path model can represent (docs/model.md §Muscle path).
+    if (!(m.p_OPul.norm() > R))
+      throw InputError(o.child_path("pulley_mm"), "lies inside the globe (" + fmt_mm(m.p_OPul.norm()) +
+                                                      " from its centre, radius " + fmt_mm(R) + ")");
+    if (segment_clearance(m.p_OOri, m.p_OPul) <= R)
+      throw InputError(o.child_path("pulley_mm"),
+                       "the straight origin-pulley segment passes through the globe");
+    const double b = m.p_EIns.norm();
+    if (b < R - kInsertionProjectionTolerance)
+      throw InputError(o.child_path("insertion_mm"), "lies inside the globe (" + fmt_mm(b) +
+                                                         " from its centre, radius " + fmt_mm(R) + ")");
+    if (b < R) {
+      m.p_EIns *= R / b;
+      model.notes.push_back(name + " insertion was " + fmt_mm(R - b) +
+                            " inside the globe (rounding in the table); projected onto the surface");
+    } else if (b > R + 0.2e-3) {
+      model.notes.push_back(name + " insertion lies " + fmt_mm(b - R) +
+                            " outside the globe surface; its path keeps a short tangent segment there");
+    }
+    model.published_path_length[mu] = o.has("paper_length_mm")
+                                          ? units::mm_to_m(o.positive("paper_length_mm"))
+                                          : std::numeric_limits<double>::quiet_NaN();
+    if (o.has("note")) model.notes.push_back(name + ": " + o.string("note"));
+    eye.muscles[mu] = m;
+  }
+  model.right = eye;
+  model.left = mirror_eye_model(eye);
+  return model;
+}
+
+OculomotorModel load_model_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open model file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_model_json(ss.str(), path);
+}
+
+std::vector<std::string> builtin_model_names() {
+  std::vector<std::string> names;
+  for (const auto& f : detail::embedded_model_files()) names.emplace_back(f.name);
+  return names;
+}
+
+const char* default_model_name() { return "openeyesim-2016"; }
+
+OculomotorModel load_builtin_model(const std::string& name) {
+  for (const auto& f : detail::embedded_model_files())
+    if (f.name == name) return parse_model_json(f.text, "built-in:" + name);
+  std::string known;
+  for (const auto& n : builtin_model_names()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("--model", "unknown model \"" + name + "\" (built-in models: " + known +
+                                  "; or give a path to a .json model file)");
+}
+
+OculomotorModel load_model(const std::string& name_or_path) {
+  if (name_or_path.empty()) return load_builtin_model(default_model_name());
+  const bool is_path = name_or_path.find('/') != std::string::npos ||
+                       (name_or_path.size() > 5 && name_or_path.ends_with(".json"));
+  return is_path ? load_model_file(name_or_path) : load_builtin_model(name_or_path);
+}
+
+}  // namespace eyesim

@@ -1,0 +1,100 @@
+#include "eyesim/engine/muscle_path.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace eyesim {
+namespace {
+
+// sin θ below this is treated as θ = 0 or π, where the plane of the path is undefined; no eye
+// pose within ±60° comes near it (θ stays between ~50° and ~140° for the seed's muscles).
+constexpr double kMinSinTheta = 1e-9;
+
+}  // namespace
+
+void compute_muscle_path(const MuscleParameters& m, double R, const OrientationJet& jet,
+                         bool second_order, MusclePath& out) {
+  const Vec3& P = m.p_OPul;
+  const double a = P.norm();
+  const double b = m.p_EIns.norm();
+  const Vec3 P_hat = P / a;
+  const Vec3 I_hat_E = m.p_EIns / b;
+
+  // c(q) = cos θ = P̂ · R(q)·Î_E and its partials.
+  const Vec3 u0 = jet.R * I_hat_E;
+  out.p_OIns = b * u0;
+  const double c = std::clamp(P_hat.dot(u0), -1.0, 1.0);
+  const double s = std::max(std::sqrt(std::max(0.0, 1.0 - c * c)), kMinSinTheta);
+  const double theta = std::atan2(s, c);
+  Vec3 c_q;
+  for (int k = 0; k < 3; ++k) c_q[k] = P_hat.dot(jet.dR[k] * I_hat_E);
+  const Vec3 theta_q = -c_q / s;
+
+  const double tP = std::sqrt(std::max(0.0, a * a - R * R));
+  const double tI = std::sqrt(std::max(0.0, b * b - R * R));
+  const double alphaP = std::acos(std::min(1.0, R / a));
+  const double alphaI = std::acos(std::min(1.0, R / b));
+
+  double ell, dell, d2ell;
+  out.wraps = theta > alphaP + alphaI;
+  if (out.wraps) {
+    out.arc_of_contact = theta - alphaP - alphaI;
+    ell = tP + tI + R * out.arc_of_contact;
+    dell = R;
+    d2ell = 0;
+  } else {
+    out.arc_of_contact = 0;
+    ell = std::sqrt(std::max(0.0, a * a + b * b - 2 * a * b * c));
+    dell = a * b * s / ell;
+    d2ell = (a * b * c - dell * dell) / ell;
+  }
+  out.length = (P - m.p_OOri).norm() + ell;
+  out.dlength_dq = dell * theta_q;
+  // Torque per unit tension = ℓ'(θ)·unit(I × P) (derivation in docs/model.md §Muscle path).
+  out.moment_arm_O = (dell / s) * u0.cross(P_hat);
+
+  if (second_order) {
+    Mat3 c_qq;
+    for (int j = 0; j < 3; ++j)
+      for (int k = j; k < 3; ++k) c_qq(j, k) = c_qq(k, j) = P_hat.dot(jet.d2R[j][k] * I_hat_E);
+    // θ = acos c:  θ_jk = -c_jk/s - c·c_j·c_k/s³
+    const Mat3 theta_qq = -c_qq / s - (c / (s * s * s)) * (c_q * c_q.transpose());
+    out.d2length_dq2 = d2ell * (theta_q * theta_q.transpose()) + dell * theta_qq;
+  }
+}
+
+void compute_muscle_paths(const EyeModel& eye, const FickAngles& q, bool second_order,
+                          PerMuscle<MusclePath>& out) {
+  OrientationJet jet;
+  compute_orientation_jet(eye.side, q, second_order, jet);
+  for (Muscle m : kAllMuscles)
+    compute_muscle_path(eye.muscles[m], eye.globe_radius, jet, second_order, out[m]);
+}
+
+std::vector<Vec3> compute_path_polyline(const MuscleParameters& m, double R, const Mat3& R_OE,
+                                        int arc_samples) {
+  std::vector<Vec3> pts{m.p_OOri, m.p_OPul};
+  const Vec3 I = R_OE * m.p_EIns;
+  const Vec3& P = m.p_OPul;
+  const double a = P.norm(), b = I.norm();
+  const Vec3 P_hat = P / a;
+  const Vec3 I_hat = I / b;
+  const double c = std::clamp(P_hat.dot(I_hat), -1.0, 1.0);
+  const double theta = std::acos(c);
+  const double alphaP = std::acos(std::min(1.0, R / a));
+  const double alphaI = std::acos(std::min(1.0, R / b));
+  if (theta > alphaP + alphaI && std::sin(theta) > kMinSinTheta) {
+    // In-plane unit vector perpendicular to P̂, towards the insertion.
+    const Vec3 e = (I_hat - c * P_hat).normalized();
+    const double arc = theta - alphaP - alphaI;
+    const int n = std::max(1, arc_samples);
+    for (int i = 0; i <= n; ++i) {
+      const double phi = alphaP + arc * i / n;
+      pts.push_back(R * (std::cos(phi) * P_hat + std::sin(phi) * e));
+    }
+  }
+  pts.push_back(I);
+  return pts;
+}
+
+}  // namespace eyesim

@@ -1,0 +1,60 @@
+#include "eyesim/engine/orbital_tissue.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace eyesim {
+
+double compute_tissue_torque(const OrbitalTissueParameters& p, double e) {
+  return p.k_linear * e + p.k_cubic * e * e * e;
+}
+
+OrbitalTissueLoad compute_orbital_tissue(const EyeModel& eye, const FickAngles& q, const Mat3& R) {
+  OrbitalTissueLoad out;
+  const double ca = std::cos(0.5 * q.h), sa = std::sin(0.5 * q.h);
+  const double cb = std::cos(0.5 * q.v), sb = std::sin(0.5 * q.v);
+  const double cg = std::cos(0.5 * q.t), sg = std::sin(0.5 * q.t);
+  // Quaternion scalar part of R_OE and its derivatives in (h, v, t).
+  const double w = std::clamp(ca * cb * cg + sa * sb * sg, -1.0, 1.0);
+  const Vec3 w_q(0.5 * (-sa * cb * cg + ca * sb * sg), 0.5 * (-ca * sb * cg + sa * cb * sg),
+                 0.5 * (-ca * cb * sg + sa * sb * cg));
+  Mat3 w_qq;
+  const double w_hv = 0.25 * (sa * sb * cg + ca * cb * sg);
+  const double w_ht = 0.25 * (sa * cb * sg + ca * sb * cg);
+  const double w_vt = 0.25 * (ca * sb * sg + sa * cb * cg);
+  w_qq << -0.25 * w, w_hv, w_ht, w_hv, -0.25 * w, w_vt, w_ht, w_vt, -0.25 * w;
+
+  // f(w) = acos(w)² = e²/4, smooth at w = 1. x = e/2.
+  const double x = std::acos(std::abs(w));
+  double x_over_sin, g2;  // x/sin x and (sin x - x cos x)/sin³x
+  if (x < 1e-3) {
+    x_over_sin = 1 + x * x / 6;
+    g2 = 1.0 / 3.0 + 2.0 * x * x / 15.0;
+  } else {
+    const double sx = std::sin(x);
+    x_over_sin = x / sx;
+    g2 = (sx - x * std::cos(x)) / (sx * sx * sx);
+  }
+  const double f = x * x;
+  const double f_w = -2 * x_over_sin * (w < 0 ? -1.0 : 1.0);
+  const double f_ww = 2 * g2;
+  // U = 2·k1·f + 4·k3·f²  (e² = 4f).
+  const double k1 = eye.tissue.k_linear, k3 = eye.tissue.k_cubic;
+  const double U_f = 2 * k1 + 8 * k3 * f;
+  const double U_ff = 8 * k3;
+
+  out.angle = 2 * x;
+  out.torque_magnitude = compute_tissue_torque(eye.tissue, out.angle);
+  out.potential = 2 * k1 * f + 4 * k3 * f * f;
+  out.dU_dq = U_f * f_w * w_q;
+  out.d2U_dq2 = (U_ff * f_w * f_w + U_f * f_ww) * (w_q * w_q.transpose()) + U_f * f_w * w_qq;
+
+  // Torque vector: -P(e)·axis. The axis is the quaternion's vector part, normalised.
+  if (out.angle > 0) {
+    const Vec3 v(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+    if (v.norm() > 0) out.torque_O = -out.torque_magnitude * v.normalized();
+  }
+  return out;
+}
+
+}  // namespace eyesim
