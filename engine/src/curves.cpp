@@ -56,6 +56,22 @@ inline double horner_d1(const std::array<double, 6>& a, double u) {
   return (((5 * a[5] * u + 4 * a[4]) * u + 3 * a[3]) * u + 2 * a[2]) * u + a[1];
 }
 
+// Coefficients of ∫_0^u y(s)·x'(s) ds for y, x in power basis (degree 5 each).
+std::array<double, 11> integral_coefficients(const std::array<double, 6>& xc, const std::array<double, 6>& yc) {
+  std::array<double, 10> p{};  // y(u)·x'(u), degree 9
+  for (int i = 0; i < 6; ++i)
+    for (int k = 1; k < 6; ++k) p[i + k - 1] += yc[i] * k * xc[k];
+  std::array<double, 11> ic{};
+  for (int k = 0; k < 10; ++k) ic[k + 1] = p[k] / (k + 1);
+  return ic;
+}
+
+double horner11(const std::array<double, 11>& a, double u) {
+  double r = 0;
+  for (int k = 10; k >= 0; --k) r = r * u + a[k];
+  return r;
+}
+
 }  // namespace
 
 SmoothSegmentedCurve::SmoothSegmentedCurve(const std::vector<CornerSpec>& corners) {
@@ -63,7 +79,12 @@ SmoothSegmentedCurve::SmoothSegmentedCurve(const std::vector<CornerSpec>& corner
   for (const CornerSpec& k : corners) {
     std::array<double, 6> X, Y;
     corner_control_points(k, X, Y);
-    segments_.push_back({to_power_basis(X), to_power_basis(Y), k.x0, k.x1});
+    Segment seg{to_power_basis(X), to_power_basis(Y), {}, k.x0, k.x1, 0.0};
+    seg.ic = integral_coefficients(seg.xc, seg.yc);
+    seg.integral_before = segments_.empty()
+                              ? 0.0
+                              : segments_.back().integral_before + horner11(segments_.back().ic, 1.0);
+    segments_.push_back(seg);
   }
   y_begin_ = corners.front().y0;
   slope_begin_ = corners.front().dydx0;
@@ -87,6 +108,23 @@ double SmoothSegmentedCurve::solve_u(const Segment& s, double x) const {
     u = next;
   }
   return u;
+}
+
+double SmoothSegmentedCurve::integral(double x) const {
+  if (x <= x_begin()) {
+    const double d = x - x_begin();
+    return y_begin_ * d + 0.5 * slope_begin_ * d * d;
+  }
+  if (x >= x_end()) {
+    const Segment& last = segments_.back();
+    const double d = x - x_end();
+    return last.integral_before + horner11(last.ic, 1.0) + y_end_ * d + 0.5 * slope_end_ * d * d;
+  }
+  const Segment* s = &segments_.front();
+  for (const Segment& seg : segments_) {
+    if (x <= seg.x_last) { s = &seg; break; }
+  }
+  return s->integral_before + horner11(s->ic, solve_u(*s, x));
 }
 
 CurveValue SmoothSegmentedCurve::evaluate(double x) const {

@@ -21,6 +21,11 @@ MuscleTension compute_muscle_tension(const MuscleParameters& m, double path_leng
   out.active_force_length = fl.y;
   out.passive_force = fpe.y;
   const double F = m.max_isometric_force;
+  // U = F_max·l_opt·(a·∫f_L + ∫f_PE), integrals from the curves' starts. Constant while slack.
+  out.potential = F * l_opt *
+                  (a * m.curves.active_force_length.integral(out.norm_fiber_length) +
+                   m.curves.passive_force_length.integral(out.norm_fiber_length));
+  if (out.buckled) return out;  // a slack tendon transmits nothing
   const double t = F * (a * fl.y * out.force_velocity + fpe.y);
   if (t <= 0) return out;  // tension cannot push (curves are >= 0, but guard extrapolation)
   out.tension = t;

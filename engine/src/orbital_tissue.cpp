@@ -24,8 +24,11 @@ OrbitalTissueLoad compute_orbital_tissue(const EyeModel& eye, const FickAngles& 
   const double w_vt = 0.25 * (ca * sb * sg + sa * cb * cg);
   w_qq << -0.25 * w, w_hv, w_ht, w_hv, -0.25 * w, w_vt, w_ht, w_vt, -0.25 * w;
 
-  // f(w) = acos(w)² = e²/4, smooth at w = 1. x = e/2.
-  const double x = std::acos(std::abs(w));
+  // f(w) = acos(w)² = e²/4, smooth at w = 1. x = e/2, taken from atan2 of the quaternion's
+  // vector norm and w: acos(w) would lose half the digits at small angles.
+  const double qx = ca * sb * cg + sa * cb * sg, qy = sa * sb * cg - ca * cb * sg;
+  const double qz = sa * cb * cg - ca * sb * sg;
+  const double x = std::atan2(std::sqrt(qx * qx + qy * qy + qz * qz), std::abs(w));
   double x_over_sin, g2;  // x/sin x and (sin x - x cos x)/sin³x
   if (x < 1e-3) {
     x_over_sin = 1 + x * x / 6;

@@ -1,7 +1,7 @@
 #include "eyesim/engine/statics.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <string>
 
@@ -15,6 +15,7 @@ void evaluate_statics(const EyeModel& eye, const MuscleActivations& a, const Fic
   compute_orientation_jet(eye.side, q, with_hessian, jet);
   out.R_OE = jet.R;
   out.tissue = compute_orbital_tissue(eye, q, jet.R);
+  out.potential = out.tissue.potential;
   out.gradient = out.tissue.dU_dq;
   out.hessian = with_hessian ? out.tissue.d2U_dq2 : Mat3::Zero();
   out.torque_O = out.tissue.torque_O;
@@ -24,6 +25,7 @@ void evaluate_statics(const EyeModel& eye, const MuscleActivations& a, const Fic
     compute_muscle_path(eye.muscles[m], eye.globe_radius, jet, with_hessian, ms.path);
     ms.tension = compute_muscle_tension(eye.muscles[m], ms.path.length, a[m]);
     const double T = ms.tension.tension;
+    out.potential += ms.tension.potential;
     // Muscle potential U_m(L) with dU_m/dL = T(L): ∂U/∂q = T·∂L/∂q.
     out.gradient += T * ms.path.dlength_dq;
     out.torque_O += T * ms.path.moment_arm_O;
@@ -56,50 +58,49 @@ EquilibriumResult solve_equilibrium(const EyeModel& eye, const MuscleActivations
   check_activations(a);
   EquilibriumResult res;
   Vec3 x = guess ? to_vec(*guess) : Vec3::Zero();
-  StaticsEvaluation ev;
+  StaticsEvaluation ev, trial;
   evaluate_statics(eye, a, to_fick(x), true, ev);
-  double merit = ev.gradient.squaredNorm();
   res.status = EquilibriumStatus::MaxIterations;
   int it = 0;
-  for (; it < opt.max_iterations; ++it) {
+  for (;; ++it) {
     if (ev.torque_O.norm() <= opt.tolerance) {
       res.status = EquilibriumStatus::Converged;
       break;
     }
-    // Newton step on G(x) = ∂V/∂x = 0. The 3×3 Hessian is symmetric; LU with full pivoting
-    // copes with an indefinite one. If it is singular, Levenberg damping makes it solvable.
-    Vec3 step;
-    const Eigen::FullPivLU<Mat3> lu(ev.hessian);
-    if (lu.isInvertible()) {
-      step = -lu.solve(ev.gradient);
-    } else {
-      const double mu = 1e-6 + 1e-3 * ev.hessian.norm();
-      step = -(ev.hessian + mu * Mat3::Identity()).ldlt().solve(ev.gradient);
+    if (it == opt.max_iterations) break;
+    // Modified Newton: H = Σ λ_i v_i v_iᵀ with each λ_i replaced by max(|λ_i|, δ), so the step is
+    // a descent direction of V even where H is indefinite (and equals Newton where H > 0).
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(ev.hessian);
+    const Vec3 lam = eig.eigenvalues();
+    const double delta = 1e-8 + 1e-6 * lam.cwiseAbs().maxCoeff();
+    Vec3 step = Vec3::Zero();
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 v = eig.eigenvectors().col(i);
+      step -= v * (v.dot(ev.gradient) / std::max(std::abs(lam[i]), delta));
     }
     const double biggest = step.cwiseAbs().maxCoeff();
     if (biggest > opt.max_step) step *= opt.max_step / biggest;
-    // Backtracking: the Newton direction decreases |G|² whenever H is non-singular.
+    const double slope = ev.gradient.dot(step);  // < 0
+    // Armijo on V while its decrease is resolvable; at round-off level of V fall back to
+    // requiring a smaller gradient (Newton's last steps change V by ~|G|²/H ≈ 1e-18 J).
+    const bool use_energy = -slope > 1e-13 * (std::abs(ev.potential) + 1e-15);
     double lambda = 1.0;
     bool accepted = false;
-    StaticsEvaluation trial;
     for (int ls = 0; ls < 40; ++ls) {
       const Vec3 xt = x + lambda * step;
       evaluate_statics(eye, a, to_fick(xt), true, trial);
-      const double mt = trial.gradient.squaredNorm();
-      if (std::isfinite(mt) && mt < (1.0 - 1e-4 * lambda) * merit) {
+      const bool ok = use_energy ? trial.potential <= ev.potential + 1e-4 * lambda * slope
+                                 : trial.gradient.norm() < ev.gradient.norm();
+      if (ok && std::isfinite(trial.potential)) {
         x = xt;
-        ev = trial;
-        merit = mt;
+        std::swap(ev, trial);
         accepted = true;
         break;
       }
       lambda *= 0.5;
     }
     if (!accepted) {
-      // At round-off level no step can reduce the residual further; accept that as converged
-      // only if the torque is within 100× the tolerance.
-      res.status = ev.torque_O.norm() <= 100 * opt.tolerance ? EquilibriumStatus::Converged
-                                                             : EquilibriumStatus::LineSearchFailed;
+      res.status = EquilibriumStatus::LineSearchFailed;
       break;
     }
     if (x.cwiseAbs().maxCoeff() > opt.max_angle) {
@@ -108,9 +109,6 @@ EquilibriumResult solve_equilibrium(const EyeModel& eye, const MuscleActivations
       break;
     }
   }
-  if (it == opt.max_iterations && ev.torque_O.norm() <= opt.tolerance)
-    res.status = EquilibriumStatus::Converged;
-
   res.iterations = it;
   res.pose = to_fick(x);
   res.R_OE = ev.R_OE;

@@ -1,6 +1,7 @@
 #include "eyesim/engine/validation.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "eyesim/engine/muscle_path.hpp"
 #include "eyesim/engine/orbital_tissue.hpp"
@@ -15,6 +16,12 @@ ValidationRow row(std::string id, std::string quantity, std::string unit, double
                   std::move(source), std::move(note), false};
   r.pass = std::isfinite(ours) && std::abs(ours - reference) <= tolerance;
   return r;
+}
+
+std::string JsonFmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", x);
+  return buf;
 }
 
 }  // namespace
@@ -68,16 +75,37 @@ std::vector<ValidationRow> run_engine_validation(const OculomotorModel& model) {
                        "v_max*l_opt/R; the band 900-1000 deg/s"));
   }
 
-  // Primary-position path lengths against the seed's Table 1 "Length" row.
+  // Primary-position path lengths against the seed's Table 1 "Length" row. Several Table 1
+  // coordinates are whole millimetres, so ±0.5 mm rounding per coordinate gives up to ~1 mm of
+  // length: that is the resolution of the published data, and the tolerance.
   PerMuscle<MusclePath> paths;
   compute_muscle_paths(model.right, FickAngles{}, false, paths);
   for (Muscle m : kAllMuscles) {
     const double published = model.published_path_length[m];
     if (!std::isfinite(published) || m == Muscle::SO) continue;  // SO row is not a path length
-    rows.push_back(row("path_length." + std::string(muscle_name(m)),
-                       std::string(muscle_name(m)) + " path length at primary", "mm", paths[m].length * 1e3,
-                       published * 1e3, 1.5, "OpenEyeSim paper Table 1, 'Length'",
-                       "ours from the Table 1 coordinates with the analytic globe wrap; see docs/validation.md"));
+    const MuscleParameters& p = model.right.muscles[m];
+    const double straight = (p.p_OPul - p.p_OOri).norm() + (p.p_EIns - p.p_OPul).norm();
+    const std::string name(muscle_name(m));
+    ValidationRow r = row("path_length." + name, name + " path length at primary", "mm", paths[m].length * 1e3,
+                          published * 1e3, 1.0, "OpenEyeSim paper Table 1, 'Length'",
+                          "ours from the Table 1 coordinates with the analytic globe wrap; tolerance = the "
+                          "~1 mm resolution of the whole-millimetre coordinates");
+    if (published < straight - 1e-3 * 0.5) {
+      r.informational = true;
+      r.note = "the published length is " + JsonFmt(units::m_to_mm(straight - published)) +
+               " mm below the straight-line lower bound " + JsonFmt(units::m_to_mm(straight)) +
+               " mm through the published origin, pulley and insertion: no path through those points "
+               "has it (docs/validation.md)";
+    } else if (m == Muscle::IO) {
+      // Investigated in docs/validation.md: 34.03 mm lies between the straight origin-insertion
+      // line and the full geodesic, so it fits only a partial wrap, which the paper's (unpublished)
+      // OpenSim wrap object must have produced. Reported, not checked; nothing is tuned to it.
+      r.informational = true;
+      r.note = "the published length lies between the straight line (" + JsonFmt(units::m_to_mm(straight)) +
+               " mm) and the full geodesic over the globe: the paper's OpenSim wrap object (not "
+               "published) wrapped the IO less; docs/validation.md";
+    }
+    rows.push_back(r);
   }
   return rows;
 }

@@ -34,6 +34,10 @@ class SmoothSegmentedCurve {
   CurveValue evaluate(double x) const;
   double operator()(double x) const { return evaluate(x).y; }
 
+  /// ∫ y dx from x_begin() to x (negative for x < x_begin()), exact: on each segment the
+  /// integrand y(u)·x'(u) is a polynomial. Used for the muscle's elastic potential energy.
+  double integral(double x) const;
+
   double x_begin() const { return segments_.front().x_first; }
   double x_end() const { return segments_.back().x_last; }
   bool empty() const { return segments_.empty(); }
@@ -41,7 +45,9 @@ class SmoothSegmentedCurve {
  private:
   struct Segment {
     std::array<double, 6> xc, yc;  ///< power-basis coefficients of x(u), y(u)
+    std::array<double, 11> ic;     ///< coefficients of ∫_0^u y(s)·x'(s) ds (power basis)
     double x_first, x_last;
+    double integral_before;        ///< ∫ y dx from x_begin() to x_first
   };
   double solve_u(const Segment& s, double x) const;
   std::vector<Segment> segments_;

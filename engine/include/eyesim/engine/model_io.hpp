@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "eyesim/engine/errors.hpp"
 #include "eyesim/engine/eye_model.hpp"
 
 namespace eyesim {

@@ -2,8 +2,8 @@
 /// Hill-type muscle with a rigid tendon, Millard 2012 curves (docs/model.md §Hill muscle):
 ///   l~ = max(L - l_ts, l_min) / l_opt,   v~ = dL/dt / (v_max·l_opt),
 ///   T  = F_max·(a·f_L(l~)·f_V(v~) + f_PE(l~)) >= 0,
-/// where L is the path length, l_min = min_norm_active_fiber_length·l_opt (below it the rigid
-/// tendon buckles, as in OpenSim's Millard2012EquilibriumMuscle) and a the activation.
+/// where L is the path length, l_min = min_norm_active_fiber_length·l_opt and a the activation.
+/// A path shorter than l_ts + l_min has a slack (buckled) rigid tendon and carries no tension.
 #include "eyesim/engine/eye_model.hpp"
 
 namespace eyesim {
@@ -17,7 +17,10 @@ struct MuscleTension {
   double active_force_length = 0; ///< f_L(l~)
   double passive_force = 0;       ///< f_PE(l~)
   double force_velocity = 1;      ///< f_V(v~)
-  bool buckled = false;           ///< path shorter than l_ts + l_min: fibre held at l_min
+  bool buckled = false;           ///< path shorter than l_ts + l_min: slack, no tension
+  /// Elastic potential U(L) = ∫T dL at zero velocity [J], with dU/dL = T; the statics solver
+  /// minimises the sum over muscles plus the tissue potential. Only meaningful for v = 0.
+  double potential = 0;
 };
 
 /// T for path length `path_length` [m], activation `a` (dimensionless, not checked here) and

@@ -2,6 +2,7 @@
 /// Static equilibrium of one eye (docs/model.md §Statics).
 #include <string_view>
 
+#include "eyesim/engine/errors.hpp"
 #include "eyesim/engine/eye_model.hpp"
 #include "eyesim/engine/muscle.hpp"
 #include "eyesim/engine/muscle_path.hpp"
@@ -59,9 +60,11 @@ struct EquilibriumResult {
 /// a: activations in [0, 1] (not clamped to the caps: statics answers "what would this
 ///    innervation do"); a value outside [0, 1] or NaN throws InputError naming the muscle.
 /// guess: starting pose (warm start); primary position if null.
-/// Method: Newton on the gradient of the plant's potential energy in Fick angles, exact analytic
-/// Hessian, backtracking line search on the residual, step clamp. Non-convergence is a status,
-/// never a throw; the result then holds the last iterate.
+/// Method: at fixed activations and zero velocity every force is conservative, so the
+/// equilibrium is a minimum of the potential energy V(q) (muscles + tissue) in Fick angles q.
+/// Newton with the exact analytic Hessian, made positive definite where it is not (eigenvalues
+/// replaced by their magnitudes), Armijo backtracking on V, step clamp; it converges to a stable
+/// equilibrium. Non-convergence is a status, never a throw; the result then holds the last iterate.
 /// Reads only its arguments; thread-safe; no heap allocation.
 EquilibriumResult solve_equilibrium(const EyeModel& eye, const MuscleActivations& a,
                                     const EquilibriumOptions& options = {},
@@ -78,6 +81,7 @@ inline EquilibriumResult solve_equilibrium(const OculomotorModel& model, Side si
 /// Net generalized force G = ∂V/∂q [N·m/rad] (V = muscle + tissue potential) and its Jacobian at
 /// pose q, plus the per-muscle states; exposed for tests and for the innervation solver.
 struct StaticsEvaluation {
+  double potential = 0;            ///< V [J]: muscle elastic potentials + tissue potential
   Vec3 gradient = Vec3::Zero();    ///< ∂V/∂q = -(generalized force)
   Mat3 hessian = Mat3::Zero();     ///< ∂²V/∂q²
   Vec3 torque_O = Vec3::Zero();    ///< net torque on the globe [N·m], in O

@@ -19,6 +19,9 @@ struct ValidationRow {
   std::string source;    ///< where the reference value is published
   std::string note;      ///< why this tolerance, or what a failure would mean
   bool pass = false;
+  /// Shown for comparison but not a pass/fail check, because the published value is known to be
+  /// inconsistent with its own source data; `note` says why (docs/validation.md).
+  bool informational = false;
 };
 
 /// Runs the engine's checks on `model` (rows that need data the model lacks are skipped).

@@ -1,0 +1,61 @@
+// Hill muscle with a rigid tendon (engine/src/muscle.cpp).
+#include "eyesim/engine/muscle.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace eyesim {
+namespace {
+
+const MuscleParameters& lr() { return test::default_model().right.muscle(Muscle::LR); }
+
+// T = F_max·(a·f_L·f_V + f_PE): a relaxed muscle pulls with its passive force only; activation
+// adds F_max·f_L at zero velocity.
+TEST(Muscle, TensionIsPassivePlusActive) {
+  const MuscleParameters& m = lr();
+  const double L = m.tendon_slack_length + 1.1 * m.optimal_fiber_length;
+  const MuscleTension relaxed = compute_muscle_tension(m, L, 0.0);
+  EXPECT_NEAR(relaxed.norm_fiber_length, 1.1, 1e-12);
+  EXPECT_NEAR(relaxed.tension, m.max_isometric_force * m.curves.passive_force_length(1.1), 1e-15);
+  const MuscleTension active = compute_muscle_tension(m, L, 0.5);
+  EXPECT_NEAR(active.tension - relaxed.tension, 0.5 * m.max_isometric_force * m.curves.active_force_length(1.1),
+              1e-15);
+  EXPECT_NEAR(active.dtension_dactivation, m.max_isometric_force * m.curves.active_force_length(1.1), 1e-15);
+}
+
+TEST(Muscle, LengthDerivativeMatchesFiniteDifferences) {
+  const MuscleParameters& m = lr();
+  constexpr double h = 1e-9;  // m
+  for (double ln = 0.6; ln < 1.6; ln += 0.05) {
+    const double L = m.tendon_slack_length + ln * m.optimal_fiber_length;
+    for (double a : {0.0, 0.3, 1.0}) {
+      const double fd = (compute_muscle_tension(m, L + h, a).tension - compute_muscle_tension(m, L - h, a).tension) / (2 * h);
+      EXPECT_NEAR(compute_muscle_tension(m, L, a).dtension_dlength, fd, 1e-5 * (1 + std::abs(fd))) << ln;
+    }
+  }
+}
+
+// Shortening lowers force (f_V < 1), lengthening raises it (Hill); the passive part is unaffected.
+TEST(Muscle, ForceVelocity) {
+  const MuscleParameters& m = lr();
+  const double L = m.tendon_slack_length + m.optimal_fiber_length;
+  const double vmax = m.max_contraction_velocity * m.optimal_fiber_length;
+  const double iso = compute_muscle_tension(m, L, 1.0).tension;
+  EXPECT_LT(compute_muscle_tension(m, L, 1.0, -0.5 * vmax).tension, iso);
+  EXPECT_GT(compute_muscle_tension(m, L, 1.0, 0.5 * vmax).tension, iso);
+  const MuscleTension unloaded = compute_muscle_tension(m, L, 1.0, -vmax);
+  EXPECT_NEAR(unloaded.tension, m.max_isometric_force * unloaded.passive_force, 1e-12);
+}
+
+// A path shorter than tendon slack + minimum fibre length buckles the rigid tendon: no tension.
+TEST(Muscle, SlackPathCarriesNoTension) {
+  const MuscleParameters& m = lr();
+  const MuscleTension t = compute_muscle_tension(m, m.tendon_slack_length + 0.3 * m.optimal_fiber_length, 1.0);
+  EXPECT_TRUE(t.buckled);
+  EXPECT_EQ(t.tension, 0.0);
+  EXPECT_EQ(t.dtension_dlength, 0.0);
+}
+
+}  // namespace
+}  // namespace eyesim
