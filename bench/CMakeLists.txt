@@ -1,1 +1,3 @@
-
+# Google Benchmark executables; never part of the test run's pass/fail (docs/benchmarks.md).
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE eyesim_engine benchmark::benchmark)
