@@ -65,16 +65,6 @@ std::vector<ValidationRow> run_engine_validation(const OculomotorModel& model) {
                        "checks the cubic conversion including the 1e-4 factor"));
   }
 
-  // Unloaded shortening speed at the globe surface: v_max·l_opt / R for every muscle.
-  for (Muscle m : kAllMuscles) {
-    const MuscleParameters& p = model.right.muscles[m];
-    const double w = p.max_contraction_velocity * p.optimal_fiber_length / model.right.globe_radius;
-    rows.push_back(row("vmax." + std::string(muscle_name(m)),
-                       std::string(muscle_name(m)) + " unloaded globe speed", "deg/s", rad_to_deg(w), 950, 50,
-                       "OpenEyeSim paper: rotations 'up to 900-1000 deg/s' (Siegelbaum & Hudspeth 2000)",
-                       "v_max*l_opt/R; the band 900-1000 deg/s"));
-  }
-
   // Primary-position path lengths against the seed's Table 1 "Length" row. Several Table 1
   // coordinates are whole millimetres, so ±0.5 mm rounding per coordinate gives up to ~1 mm of
   // length: that is the resolution of the published data, and the tolerance.

@@ -47,6 +47,17 @@ TEST(ModelIo, BuiltInModelHasTheSeedTables) {
   EXPECT_TRUE(noted);
 }
 
+// v_max is derived so that an unloaded muscle wrapped on the globe turns it at the file's
+// max_shortening_speed_at_globe_deg_s (1000 deg/s): v_max·l_opt = ω·R.
+TEST(ModelIo, MaxContractionVelocityFromGlobeSpeed) {
+  const EyeModel& eye = test::default_model().right;
+  for (Muscle mu : kAllMuscles) {
+    const MuscleParameters& m = eye.muscle(mu);
+    EXPECT_NEAR(m.max_contraction_velocity * m.optimal_fiber_length / eye.globe_radius,
+                units::deg_to_rad(1000), 1e-12);
+  }
+}
+
 TEST(ModelIo, LeftEyeIsTheMirrorOfTheRight) {
   const OculomotorModel& m = test::default_model();
   EXPECT_EQ(m.left.side, Side::Left);
