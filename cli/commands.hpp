@@ -11,5 +11,6 @@ using Argv = std::vector<std::string>;
 int run_model(const Argv& args);
 int run_statics(const Argv& args);
 int run_validate(const Argv& args);
+int run_innervate(const Argv& args);
 
 }  // namespace eyesim::cli

@@ -19,6 +19,7 @@ struct Command {
 constexpr Command kCommands[] = {
     {"model", "show a model's muscle table and primary-position values (model show)", eyesim::cli::run_model},
     {"statics", "static equilibrium of one eye for given muscle activations", eyesim::cli::run_statics},
+    {"innervate", "minimum-effort innervation holding one eye at a gaze direction", eyesim::cli::run_innervate},
     {"validate", "run the validation checks against published data", eyesim::cli::run_validate},
 };
 

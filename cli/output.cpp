@@ -9,8 +9,41 @@
 #include "eyesim/engine/units.hpp"
 
 namespace eyesim::cli {
+namespace {
+std::string fixed_g(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+}  // namespace
 
 MuscleActivations parse_activations(const std::string& text, const std::string& option) {
+  return parse_muscle_values(text, option, 0.0, 1.0);
+}
+
+std::vector<double> parse_number_list(const std::string& text, size_t count, const std::string& option) {
+  std::vector<double> out;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    const std::string token = text.substr(start, end - start);
+    try {
+      size_t used = 0;
+      const double x = std::stod(token, &used);
+      if (used != token.size() || !std::isfinite(x)) throw std::invalid_argument("bad");
+      out.push_back(x);
+    } catch (const std::exception&) {
+      throw InputError(option, "expected a number, got \"" + token + "\"");
+    }
+    start = end + 1;
+  }
+  if (out.size() != count)
+    throw InputError(option, "expected " + std::to_string(count) + " comma-separated numbers, got " +
+                                 std::to_string(out.size()));
+  return out;
+}
+
+MuscleActivations parse_muscle_values(const std::string& text, const std::string& option, double lo, double hi) {
   MuscleActivations a;
   std::set<Muscle> seen;
   size_t start = 0;
@@ -32,7 +65,8 @@ MuscleActivations parse_activations(const std::string& text, const std::string& 
     } catch (const std::exception&) {
       throw InputError(option, name + " must be a number, got \"" + value + "\"");
     }
-    if (!(x >= 0 && x <= 1)) throw InputError(option, name + " must be in [0, 1], got " + value);
+    if (!(x >= lo && x <= hi))
+      throw InputError(option, name + " must be in [" + fixed_g(lo) + ", " + fixed_g(hi) + "], got " + value);
     a[*m] = x;
     seen.insert(*m);
     start = end + 1;

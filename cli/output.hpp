@@ -3,6 +3,7 @@
 // JSON/text forms of engine results in clinical units (mm, g, deg).
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "args.hpp"
 #include "eyesim/engine/errors.hpp"
@@ -14,6 +15,12 @@ namespace eyesim::cli {
 /// Parses "LR=0.2,MR=0.2,SR=0.1,IR=0.1,SO=0.1,IO=0.1": every muscle exactly once, values in
 /// [0, 1]. Throws InputError(option, ...) naming the muscle or token at fault.
 MuscleActivations parse_activations(const std::string& text, const std::string& option);
+
+/// "MUSCLE=VALUE,..." for all six muscles with values in [lo, hi] (activation lists use [0, 1]).
+MuscleActivations parse_muscle_values(const std::string& text, const std::string& option, double lo, double hi);
+
+/// Exactly `count` comma-separated finite numbers.
+std::vector<double> parse_number_list(const std::string& text, size_t count, const std::string& option);
 
 /// The model named by --model (built-in name or file), default model if absent.
 OculomotorModel load_model_option(const Args& args);

@@ -20,6 +20,10 @@ add_library(eyesim_engine
   src/eye_model.cpp
   src/model_io.cpp
   src/statics.cpp
+  src/metabolics.cpp
+  src/box_qp.cpp
+  src/innervation.cpp
+  src/innervation_ipopt.cpp
   src/validation.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   ${EMBEDDED_MODELS_CPP})
@@ -28,5 +32,5 @@ target_include_directories(eyesim_engine
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(eyesim_engine
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT)
 target_compile_options(eyesim_engine PRIVATE ${EYESIM_WARNINGS})

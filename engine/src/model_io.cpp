@@ -3,11 +3,13 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "embedded_models.hpp"
 #include "eyesim/engine/units.hpp"
+#include "eyesim/engine/muscle_path.hpp"
 #include "json_reader.hpp"
 
 namespace eyesim {
@@ -63,7 +65,7 @@ void read_tendon(const JsonObject& o, TendonForceLengthParams& p) {
 // Curve parameters: the file's "curves" block, then a muscle's own "curves" block on top.
 void read_curves(const JsonObject& o, MuscleParameters& m) {
   o.allow_only({"active_force_length", "passive_force_length", "force_velocity",
-                "tendon_force_length", "rigid_tendon", "provenance"});
+                "tendon_force_length", "rigid_tendon", "primary_norm_fiber_length", "provenance"});
   if (o.has("active_force_length")) read_active_fl(o.object("active_force_length"), m.active_force_length);
   if (o.has("passive_force_length")) read_passive_fl(o.object("passive_force_length"), m.passive_force_length);
   if (o.has("force_velocity")) read_fv(o.object("force_velocity"), m.force_velocity);
@@ -101,7 +103,7 @@ OculomotorModel parse_model_json(std::string_view text, const std::string& sourc
   const JsonObject top(doc, "");
   top.allow_only({"schema", "name", "description", "source", "frame", "interpupillary_distance_mm",
                   "globe", "orbital_tissue", "activation_dynamics", "max_shortening_speed_at_globe_deg_s",
-                  "max_shortening_speed_provenance", "curves", "muscles", "provenance", "notes"});
+                  "max_shortening_speed_provenance", "curves", "muscles", "metabolics", "provenance", "notes"});
   const std::string schema = top.string("schema");
   if (schema != "eyesim.model/1")
     throw InputError("schema", "must be \"eyesim.model/1\", got \"" + schema + "\"");
@@ -136,10 +138,31 @@ OculomotorModel parse_model_json(std::string_view text, const std::string& sourc
   eye.activation_time_constant = units::ms_to_s(act.positive("activation_time_constant_ms"));
   eye.deactivation_time_constant = units::ms_to_s(act.positive("deactivation_time_constant_ms"));
 
+  if (top.has("metabolics")) {
+    const JsonObject met = top.object("metabolics");
+    met.allow_only({"specific_tension_Pa", "density_kg_per_m3", "slow_twitch_fraction", "aerobic_factor",
+                    "minimum_heat_rate_W_per_kg", "smoothing", "provenance"});
+    MetabolicParameters& mp = eye.metabolics;
+    mp.specific_tension = met.has("specific_tension_Pa") ? met.positive("specific_tension_Pa") : mp.specific_tension;
+    mp.density = met.has("density_kg_per_m3") ? met.positive("density_kg_per_m3") : mp.density;
+    mp.slow_twitch_fraction = met.has("slow_twitch_fraction") ? met.in_range("slow_twitch_fraction", 0, 1)
+                                                              : mp.slow_twitch_fraction;
+    mp.aerobic_factor = met.has("aerobic_factor") ? met.positive("aerobic_factor") : mp.aerobic_factor;
+    mp.minimum_heat_rate =
+        met.has("minimum_heat_rate_W_per_kg") ? met.non_negative("minimum_heat_rate_W_per_kg") : mp.minimum_heat_rate;
+    mp.smoothing = met.has("smoothing") ? met.in_range("smoothing", 1e-12, 1e-2) : mp.smoothing;
+  }
+
   const double w_max = units::deg_to_rad(top.positive("max_shortening_speed_at_globe_deg_s"));
 
   MuscleParameters defaults;
-  if (top.has("curves")) read_curves(top.object("curves"), defaults);
+  std::optional<double> primary_norm_length;
+  if (top.has("curves")) {
+    const JsonObject curves = top.object("curves");
+    read_curves(curves, defaults);
+    if (curves.has("primary_norm_fiber_length"))
+      primary_norm_length = curves.in_range("primary_norm_fiber_length", 0.6, 1.6);
+  }
 
   const JsonObject muscles = top.object("muscles");
   muscles.allow_only({"LR", "MR", "SR", "IR", "SO", "IO"});
@@ -191,6 +214,17 @@ OculomotorModel parse_model_json(std::string_view text, const std::string& sourc
                                           : std::numeric_limits<double>::quiet_NaN();
     if (o.has("note")) model.notes.push_back(name + ": " + o.string("note"));
     eye.muscles[mu] = m;
+  }
+  if (primary_norm_length) {
+    // Place every muscle's curves so that its primary-position fibre length reads as the given
+    // value (docs/model.md §Operating point): δ = (L_primary − l_ts)/l_opt − value.
+    PerMuscle<MusclePath> paths;
+    compute_muscle_paths(eye, FickAngles{}, false, paths);
+    for (Muscle mu : kAllMuscles) {
+      MuscleParameters& m = eye.muscles[mu];
+      m.curve_length_offset =
+          (paths[mu].length - m.tendon_slack_length) / m.optimal_fiber_length - *primary_norm_length;
+    }
   }
   model.right = eye;
   model.left = mirror_eye_model(eye);

@@ -9,7 +9,7 @@ MuscleTension compute_muscle_tension(const MuscleParameters& m, double path_leng
   MuscleTension out;
   const double l_opt = m.optimal_fiber_length;
   const double l_min_norm = m.active_force_length.min_norm_active_fiber_length;
-  const double l_norm = (path_length - m.tendon_slack_length) / l_opt;
+  const double l_norm = (path_length - m.tendon_slack_length) / l_opt - m.curve_length_offset;
   out.buckled = l_norm < l_min_norm;
   out.norm_fiber_length = out.buckled ? l_min_norm : l_norm;
   const CurveValue fl = m.curves.active_force_length.evaluate(out.norm_fiber_length);

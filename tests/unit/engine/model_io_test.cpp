@@ -7,6 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "eyesim/engine/muscle.hpp"
+#include "eyesim/engine/muscle_path.hpp"
 #include "test_support.hpp"
 
 namespace eyesim {
@@ -55,6 +57,21 @@ TEST(ModelIo, MaxContractionVelocityFromGlobeSpeed) {
     const MuscleParameters& m = eye.muscle(mu);
     EXPECT_NEAR(m.max_contraction_velocity * m.optimal_fiber_length / eye.globe_radius,
                 units::deg_to_rad(1000), 1e-12);
+  }
+}
+
+// curves.primary_norm_fiber_length = 0.88 places each muscle's curves so that its primary
+// fibre length reads 0.88 (UPAT's operating point), on both eyes.
+TEST(ModelIo, CurvesArePlacedAtThePrimaryOperatingPoint) {
+  for (Side side : {Side::Right, Side::Left}) {
+    const EyeModel& eye = test::default_model().eye(side);
+    PerMuscle<MusclePath> paths;
+    compute_muscle_paths(eye, FickAngles{}, false, paths);
+    for (Muscle mu : kAllMuscles) {
+      const MuscleParameters& m = eye.muscle(mu);
+      EXPECT_NEAR(compute_muscle_tension(m, paths[mu].length, 0).norm_fiber_length, 0.88, 1e-12);
+      EXPECT_GT(m.curve_length_offset, 0.15);  // the paper's l_ts/l_opt alone give 1.09–1.15
+    }
   }
 }
 

@@ -10,11 +10,16 @@ namespace {
 
 const MuscleParameters& lr() { return test::default_model().right.muscle(Muscle::LR); }
 
+// Path length at which the fibre reads `l_norm` on the force–length curves.
+double length_for(const MuscleParameters& m, double l_norm) {
+  return m.tendon_slack_length + (l_norm + m.curve_length_offset) * m.optimal_fiber_length;
+}
+
 // T = F_max·(a·f_L·f_V + f_PE): a relaxed muscle pulls with its passive force only; activation
 // adds F_max·f_L at zero velocity.
 TEST(Muscle, TensionIsPassivePlusActive) {
   const MuscleParameters& m = lr();
-  const double L = m.tendon_slack_length + 1.1 * m.optimal_fiber_length;
+  const double L = length_for(m, 1.1);
   const MuscleTension relaxed = compute_muscle_tension(m, L, 0.0);
   EXPECT_NEAR(relaxed.norm_fiber_length, 1.1, 1e-12);
   EXPECT_NEAR(relaxed.tension, m.max_isometric_force * m.curves.passive_force_length(1.1), 1e-15);
@@ -28,7 +33,7 @@ TEST(Muscle, LengthDerivativeMatchesFiniteDifferences) {
   const MuscleParameters& m = lr();
   constexpr double h = 1e-9;  // m
   for (double ln = 0.6; ln < 1.6; ln += 0.05) {
-    const double L = m.tendon_slack_length + ln * m.optimal_fiber_length;
+    const double L = length_for(m, ln);
     for (double a : {0.0, 0.3, 1.0}) {
       const double fd = (compute_muscle_tension(m, L + h, a).tension - compute_muscle_tension(m, L - h, a).tension) / (2 * h);
       EXPECT_NEAR(compute_muscle_tension(m, L, a).dtension_dlength, fd, 1e-5 * (1 + std::abs(fd))) << ln;
@@ -39,7 +44,7 @@ TEST(Muscle, LengthDerivativeMatchesFiniteDifferences) {
 // Shortening lowers force (f_V < 1), lengthening raises it (Hill); the passive part is unaffected.
 TEST(Muscle, ForceVelocity) {
   const MuscleParameters& m = lr();
-  const double L = m.tendon_slack_length + m.optimal_fiber_length;
+  const double L = length_for(m, 1.0);
   const double vmax = m.max_contraction_velocity * m.optimal_fiber_length;
   const double iso = compute_muscle_tension(m, L, 1.0).tension;
   EXPECT_LT(compute_muscle_tension(m, L, 1.0, -0.5 * vmax).tension, iso);
@@ -49,9 +54,10 @@ TEST(Muscle, ForceVelocity) {
 }
 
 // A path shorter than tendon slack + minimum fibre length buckles the rigid tendon: no tension.
+// (The model places the curves so that primary position reads 0.88: docs/model.md §Operating point.)
 TEST(Muscle, SlackPathCarriesNoTension) {
   const MuscleParameters& m = lr();
-  const MuscleTension t = compute_muscle_tension(m, m.tendon_slack_length + 0.3 * m.optimal_fiber_length, 1.0);
+  const MuscleTension t = compute_muscle_tension(m, length_for(m, 0.3), 1.0);
   EXPECT_TRUE(t.buckled);
   EXPECT_EQ(t.tension, 0.0);
   EXPECT_EQ(t.dtension_dlength, 0.0);

@@ -125,13 +125,12 @@ TEST(Statics, LeftRightMirrorSymmetry) {
 }
 
 // With every muscle relaxed the passive forces of muscles and tissue balance near primary
-// position. The seed geometry rests slightly abducted and depressed (numbers in docs/model.md).
+// position (the rest pose is printed; docs/model.md records it).
 TEST(Statics, RelaxedEyeRestsNearPrimary) {
   const EquilibriumResult r = solve_equilibrium(test::default_model().right, uniform(0));
   ASSERT_TRUE(r.converged());
   EXPECT_TRUE(r.stable);
-  EXPECT_LT(r.tissue.angle, deg(10));
-  EXPECT_LT(r.pose.h, 0);  // slightly abducted: the LR's passive pull exceeds the MR's
+  EXPECT_LT(r.tissue.angle, deg(2));
   std::printf("relaxed rest pose: h %.2f v %.2f t %.2f deg\n", rad_to_deg(r.pose.h), rad_to_deg(r.pose.v),
               rad_to_deg(r.pose.t));
 }

@@ -29,6 +29,10 @@ struct MuscleParameters {
   double tendon_slack_length = 0;       ///< l_ts [m]
   double max_contraction_velocity = 0;  ///< v_max [l_opt/s]
   double activation_cap = 1.0;          ///< upper bound of the activation, in (0, 1]
+  /// δ: the force–length curves are read at l~ = (L − l_ts)/l_opt − δ (dimensionless). Set by
+  /// the loader from the model's primary_norm_fiber_length (docs/model.md §Operating point);
+  /// a fixed property of the muscle that clinical edits keep.
+  double curve_length_offset = 0;
   bool rigid_tendon = true;             ///< false: elastic tendon (dynamics only)
   ActiveForceLengthParams active_force_length;
   PassiveForceLengthParams passive_force_length;
@@ -45,6 +49,16 @@ struct OrbitalTissueParameters {
   double viscosity = 0;  ///< [N·m·s/rad], used by dynamics only
 };
 
+/// Umberger 2003 metabolic-model parameters shared by an eye's muscles (metabolics.hpp).
+struct MetabolicParameters {
+  double specific_tension = 0.25e6;   ///< σ [Pa], for the muscle mass
+  double density = 1059.7;            ///< ρ [kg/m³]
+  double slow_twitch_fraction = 0.15; ///< r; the seed's 15 % slow / 85 % fast
+  double aerobic_factor = 1.5;        ///< S (1.5 aerobic, 1.0 anaerobic)
+  double minimum_heat_rate = 1.0;     ///< [W/kg] floor on Ḣ_AM + Ḣ_SL; 0 disables it
+  double smoothing = 1e-6;            ///< ε of the smoothed A^0.6 used as an objective
+};
+
 /// One eye. Geometry is expressed in this eye's O/E frames (frames.hpp); the left eye's points
 /// are the mirror images of the right eye's.
 struct EyeModel {
@@ -55,6 +69,7 @@ struct EyeModel {
   OrbitalTissueParameters tissue;
   double activation_time_constant = 0;    ///< [s]
   double deactivation_time_constant = 0;  ///< [s]
+  MetabolicParameters metabolics;
 
   const MuscleParameters& muscle(Muscle m) const { return muscles[m]; }
 };

@@ -1,9 +1,9 @@
 #pragma once
 /// Hill-type muscle with a rigid tendon, Millard 2012 curves (docs/model.md §Hill muscle):
-///   l~ = max(L - l_ts, l_min) / l_opt,   v~ = dL/dt / (v_max·l_opt),
+///   l~ = (L - l_ts) / l_opt - δ,   v~ = dL/dt / (v_max·l_opt),
 ///   T  = F_max·(a·f_L(l~)·f_V(v~) + f_PE(l~)) >= 0,
-/// where L is the path length, l_min = min_norm_active_fiber_length·l_opt and a the activation.
-/// A path shorter than l_ts + l_min has a slack (buckled) rigid tendon and carries no tension.
+/// where L is the path length, δ the muscle's curve_length_offset and a the activation.
+/// Below l~ = min_norm_active_fiber_length the rigid tendon is slack (buckled): no tension.
 #include "eyesim/engine/eye_model.hpp"
 
 namespace eyesim {
@@ -13,7 +13,7 @@ struct MuscleTension {
   double tension = 0;             ///< T [N], along the path, >= 0
   double dtension_dlength = 0;    ///< ∂T/∂L at fixed activation and velocity [N/m]
   double dtension_dactivation = 0;///< ∂T/∂a [N]
-  double norm_fiber_length = 0;   ///< l~ = l_fibre / l_opt
+  double norm_fiber_length = 0;   ///< l~, the fibre length on the force–length curves (l_opt units)
   double active_force_length = 0; ///< f_L(l~)
   double passive_force = 0;       ///< f_PE(l~)
   double force_velocity = 1;      ///< f_V(v~)
