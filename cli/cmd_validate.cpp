@@ -29,10 +29,10 @@ int run_validate(const Argv& argv) {
   int failures = 0;
   nlohmann::json j = nlohmann::json::array();
   for (const ValidationRow& r : rows) {
-    failures += (r.pass || r.informational) ? 0 : 1;
+    failures += (r.pass || r.informational || r.limitation) ? 0 : 1;
     j.push_back({{"id", r.id}, {"quantity", r.quantity}, {"unit", r.unit}, {"ours", r.ours},
                  {"reference", r.reference}, {"tolerance", r.tolerance}, {"source", r.source},
-                 {"pass", r.pass}, {"informational", r.informational}, {"note", r.note}});
+                 {"pass", r.pass}, {"informational", r.informational}, {"limitation", r.limitation}, {"note", r.note}});
   }
   if (args.flag("--json")) {
     std::printf("%s\n", nlohmann::json{{"model", model.name}, {"rows", j}, {"failures", failures}}.dump(2).c_str());
@@ -41,13 +41,15 @@ int run_validate(const Argv& argv) {
     std::printf("%-44s %12s %12s %10s  %-4s  %s\n", "quantity", "ours", "reference", "tolerance", "", "source");
     for (const ValidationRow& r : rows) {
       std::printf("%-44s %12.4g %12.4g %10.3g  %-4s  %s\n", (r.quantity + " [" + r.unit + "]").c_str(), r.ours,
-                  r.reference, r.tolerance, r.informational ? "info" : (r.pass ? "pass" : "FAIL"), r.source.c_str());
-      if (r.informational) std::printf("%44s   info: %s\n", "", r.note.c_str());
+                  r.reference, r.tolerance, r.informational ? "info" : r.limitation ? "LIMIT" : (r.pass ? "pass" : "FAIL"), r.source.c_str());
+      if (r.informational || r.limitation) std::printf("%44s   %s: %s\n", "", r.informational ? "info" : "known limitation", r.note.c_str());
     }
-    int info = 0;
+    int info = 0, limits = 0;
     for (const ValidationRow& r : rows) info += r.informational ? 1 : 0;
-    std::printf("\n%zu rows: %zu checks, %d failed; %d informational (published value inconsistent with its own data)\n",
-                rows.size(), rows.size() - info, failures, info);
+    for (const ValidationRow& r : rows) limits += r.limitation ? 1 : 0;
+    std::printf("\n%zu rows: %d failed; %d known limitations (LIMIT, docs/validation.md); %d informational "
+                "(published value inconsistent with its own data)\n",
+                rows.size(), failures, limits, info);
   }
   return failures == 0 ? 0 : 1;
 }

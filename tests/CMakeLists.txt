@@ -8,7 +8,9 @@ add_executable(engine_unit_tests
   unit/engine/muscle_path_test.cpp
   unit/engine/orbital_tissue_test.cpp
   unit/engine/statics_test.cpp
-  unit/engine/model_io_test.cpp)
+  unit/engine/model_io_test.cpp
+  unit/engine/innervation_test.cpp
+  unit/engine/metabolics_test.cpp)
 target_include_directories(engine_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(engine_unit_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(engine_unit_tests PRIVATE eyesim_engine nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -17,7 +19,8 @@ gtest_discover_tests(engine_unit_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_T
 # Validation against published data.
 add_executable(validation_tests
   validation/engine_validation_test.cpp
-  validation/upat_geometry_test.cpp)
+  validation/upat_geometry_test.cpp
+  validation/innervation_validation_test.cpp)
 target_include_directories(validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(validation_tests PRIVATE eyesim_engine GTest::gtest_main)
 gtest_discover_tests(validation_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)

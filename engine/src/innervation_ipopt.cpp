@@ -4,6 +4,7 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 #include <cmath>
+#include <mutex>
 
 namespace eyesim::detail {
 namespace {
@@ -149,7 +150,17 @@ Ipopt::IpoptApplication& thread_application() {
 
 }  // namespace
 
+// Debian's Ipopt links the sequential MUMPS, whose Fortran code keeps global state: two solves
+// at once in two threads crash it ("PB allocation in DMUMPS_LOAD_INIT", seen in the thread test).
+// So Ipopt solves are serialised process-wide; each thread still has its own application. The
+// active-set path, which the clinic uses, runs fully in parallel.
+std::mutex& mumps_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 IpoptInnervationResult solve_innervation_ipopt(const IpoptInnervationProblem& problem) {
+  const std::lock_guard<std::mutex> lock(mumps_mutex());
   IpoptInnervationResult out;
   Ipopt::IpoptApplication& app = thread_application();
   app.Options()->SetNumericValue("tol", problem.tolerance);

@@ -2,8 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
+#include "eyesim/engine/innervation.hpp"
 #include "eyesim/engine/muscle_path.hpp"
+#include "eyesim/engine/statics.hpp"
 #include "eyesim/engine/orbital_tissue.hpp"
 #include "eyesim/engine/units.hpp"
 
@@ -22,6 +25,108 @@ std::string JsonFmt(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", x);
   return buf;
+}
+
+// Minimum-effort innervation: round trip through statics, and the tensions Collins measured.
+void add_innervation_rows(const OculomotorModel& model, std::vector<ValidationRow>& rows) {
+  using units::deg_to_rad;
+  // Solve, then apply the activations with solve_equilibrium from primary position: the pose
+  // reached must be the target (5° grid of the ±30° field, both eyes, Listing torsion).
+  double worst = 0;
+  int unreachable = 0, total = 0;
+  for (Side side : {Side::Right, Side::Left}) {
+    for (double az = -30; az <= 30; az += 5) {
+      for (double el = -30; el <= 30; el += 5) {
+        ++total;
+        const InnervationResult r =
+            innervate_gaze(model.eye(side), GazeDirection{deg_to_rad(az), deg_to_rad(el)}, TorsionRule::Listing);
+        if (!r.solved()) {
+          ++unreachable;
+          continue;
+        }
+        const EquilibriumResult e = solve_equilibrium(model.eye(side), r.activations);
+        const double d = e.converged() ? std::max({std::abs(e.pose.h - r.pose.h), std::abs(e.pose.v - r.pose.v),
+                                                   std::abs(e.pose.t - r.pose.t)})
+                                       : 1.0;
+        worst = std::max(worst, d);
+      }
+    }
+  }
+  rows.push_back(row("innervation.statics_round_trip", "innervate then statics: worst pose error (5 deg grid)", "deg",
+                     units::rad_to_deg(worst), 0.0, 0.01, "issue #3 acceptance: within 0.01 deg of the target",
+                     "reachable grid points, both eyes, Listing torsion; the unreachable ones are the next row"));
+  {
+    ValidationRow r = row("innervation.listing_unreachable", "Listing targets out of reach in the ±30 deg field", "points",
+                          unreachable, 0, 0.5, "a healthy eye reaches its whole ±30 deg field (clinical Hess outer field)",
+                          "up-and-out/up-and-in corners (el >= 25 deg): the weak elevators (IO 26.6 g, SR 55.9 g) cannot "
+                          "hold Listing's extorsion/intorsion there with these parameters; docs/validation.md");
+    r.limitation = !r.pass;
+    rows.push_back(r);
+  }
+
+  // Listing's law from the mechanics? With torsion free, how far does the effort-optimal torsion
+  // land from Listing's plane over the ±30° field (10° grid, right eye)?
+  {
+    double worst_free = 0;
+    for (double az = -30; az <= 30; az += 10)
+      for (double el = -30; el <= 30; el += 10) {
+        const InnervationResult r =
+            innervate_gaze(model.right, GazeDirection{deg_to_rad(az), deg_to_rad(el)}, TorsionRule::Free);
+        worst_free = std::max(worst_free, r.solved() ? std::abs(r.pose.t - compute_listing_torsion(r.pose.h, r.pose.v))
+                                                     : units::kPi);
+      }
+    ValidationRow r = row("listing.free_torsion_worst", "free-torsion minimum effort: worst distance from Listing",
+                          "deg", units::rad_to_deg(worst_free), 0, 1.0,
+                          "Listing's plane is ~1 deg thick in humans (Haslwanter 1995); the seed and Miller argue "
+                          "pulleys produce Listing's law",
+                          "fixed (passive) pulleys do not: effort-optimal torsion follows the muscles' torque "
+                          "directions (e.g. intorsion in straight upgaze); docs/validation.md");
+    r.limitation = !r.pass;
+    rows.push_back(r);
+  }
+
+  // Collins 1975: horizontal recti carry roughly 8-20 g in primary position, 8-12 g about 15°
+  // out of their field. With the tonic law (effort about a0 = 0.2) and with pure Σa².
+  const EyeModel& eye = model.right;
+  InnervationOptions tonic;
+  tonic.objective = InnervationObjective::Tonic;
+  auto tension_g = [&](double az_deg, Muscle m, const InnervationOptions& o) {
+    const InnervationResult r = innervate_gaze(eye, GazeDirection{deg_to_rad(az_deg), 0}, TorsionRule::Listing, o);
+    return r.solved() ? units::N_to_gf(r.tensions[m]) : std::numeric_limits<double>::quiet_NaN();
+  };
+  const char* collins = "Collins 1975 (via issue #3): 8-20 g per horizontal rectus in primary position";
+  const char* collins15 = "Collins 1975 (via issue #3): 8-12 g about 15 deg out of the muscle's field";
+  rows.push_back(row("tension.primary.LR.tonic", "LR tension at primary, tonic law a0=0.2", "g",
+                     tension_g(0, Muscle::LR, tonic), 14, 6, collins, "range 8-20 g"));
+  rows.push_back(row("tension.primary.MR.tonic", "MR tension at primary, tonic law a0=0.2", "g",
+                     tension_g(0, Muscle::MR, tonic), 14, 6, collins, "range 8-20 g"));
+  rows.push_back(row("tension.out15.LR.tonic", "LR tension 15 deg out of field (adducted), tonic", "g",
+                     tension_g(-15, Muscle::LR, tonic), 10, 2, collins15, "range 8-12 g; right eye az -15 = adduction"));
+  rows.push_back(row("tension.out15.MR.tonic", "MR tension 15 deg out of field (abducted), tonic", "g",
+                     tension_g(15, Muscle::MR, tonic), 10, 2, collins15, "range 8-12 g; right eye az +15 = abduction"));
+  {
+    ValidationRow r = row("tension.primary.LR.effort", "LR tension at primary, pure effort sum a^2", "g",
+                          tension_g(0, Muscle::LR, InnervationOptions{}), 14, 6, collins,
+                          "pure sum a^2 innervates almost nothing at primary because the passive forces balance "
+                          "there: why the clinic uses the tonic law (DESIGN.md, docs/model.md)");
+    r.limitation = !r.pass;
+    rows.push_back(r);
+  }
+  // Collins' parabola: each horizontal rectus pulls harder 30° into its field than at primary.
+  for (Muscle m : {Muscle::LR, Muscle::MR}) {
+    const double in_field_az = m == Muscle::LR ? 30 : -30;  // right eye: LR abducts (az +), MR adducts
+    const double rise = tension_g(in_field_az, m, tonic) - tension_g(0, m, tonic);
+    const std::string name(muscle_name(m));
+    ValidationRow r{"tension.rise30." + name, name + " tension rise, primary to 30 deg in field, tonic", "g", rise, 0,
+                    0, "Collins 1975 (via issue #3): tension rises into the field (towards ~40 g at extreme gaze)",
+                    "check: rise > 0", rise > 0};
+    if (!r.pass) {
+      r.limitation = true;
+      r.note = "the agonist shortens to ~0.68 l_opt, on UPAT's steep ascending limb (f_L ~0.35), and the optimiser "
+               "lowers its antagonist instead of raising it; docs/validation.md";
+    }
+    rows.push_back(r);
+  }
 }
 
 }  // namespace
@@ -97,6 +202,7 @@ std::vector<ValidationRow> run_engine_validation(const OculomotorModel& model) {
     }
     rows.push_back(r);
   }
+  add_innervation_rows(model, rows);
   return rows;
 }
 

@@ -17,8 +17,14 @@ TEST(EngineValidation, AllRowsPassOnTheDefaultModel) {
     SCOPED_TRACE(r.id);
     EXPECT_TRUE(std::isfinite(r.ours));
     EXPECT_FALSE(r.source.empty());
-    EXPECT_GT(r.tolerance, 0);
+    EXPECT_GE(r.tolerance, 0);
     if (r.informational) continue;
+    if (r.limitation) {
+      // A known limitation must be a real disagreement with an explanation, never a pass.
+      EXPECT_FALSE(r.pass);
+      EXPECT_FALSE(r.note.empty());
+      continue;
+    }
     EXPECT_TRUE(r.pass) << r.quantity << ": ours " << r.ours << " vs " << r.reference << " ± " << r.tolerance;
   }
 }

@@ -22,6 +22,9 @@ struct ValidationRow {
   /// Shown for comparison but not a pass/fail check, because the published value is known to be
   /// inconsistent with its own source data; `note` says why (docs/validation.md).
   bool informational = false;
+  /// A disagreement with physiology that we understand and have written down but not fixed
+  /// (a known limitation of the model); shown as LIMIT, not counted as a failure. `note` says why.
+  bool limitation = false;
 };
 
 /// Runs the engine's checks on `model` (rows that need data the model lacks are skipped).
