@@ -1,3 +1,5 @@
 # Google Benchmark executables; never part of the test run's pass/fail (docs/benchmarks.md).
 add_executable(bench_engine bench_engine.cpp)
 target_link_libraries(bench_engine PRIVATE eyesim_engine benchmark::benchmark)
+add_executable(bench_innervation bench_innervation.cpp)
+target_link_libraries(bench_innervation PRIVATE eyesim_engine benchmark::benchmark)

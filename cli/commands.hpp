@@ -12,5 +12,6 @@ int run_model(const Argv& args);
 int run_statics(const Argv& args);
 int run_validate(const Argv& args);
 int run_innervate(const Argv& args);
+int run_metabolic_map(const Argv& args);
 
 }  // namespace eyesim::cli

@@ -20,6 +20,8 @@ constexpr Command kCommands[] = {
     {"model", "show a model's muscle table and primary-position values (model show)", eyesim::cli::run_model},
     {"statics", "static equilibrium of one eye for given muscle activations", eyesim::cli::run_statics},
     {"innervate", "minimum-effort innervation holding one eye at a gaze direction", eyesim::cli::run_innervate},
+    {"metabolic-map", "energy of holding over an LR x MR activation grid (OpenEyeSim Fig. 4 data)",
+     eyesim::cli::run_metabolic_map},
     {"validate", "run the validation checks against published data", eyesim::cli::run_validate},
 };
 
@@ -29,7 +31,7 @@ void print_help() {
       "Usage: eyesim <command> [options]     eyesim <command> --help for its options\n\n"
       "Commands:\n",
       eyesim::version_string());
-  for (const Command& c : kCommands) std::printf("  %-10s %s\n", c.name, c.summary);
+  for (const Command& c : kCommands) std::printf("  %-14s %s\n", c.name, c.summary);
   std::printf(
       "\nOptions:\n  --help      this text\n  --version   print the version\n\n"
       "Exit codes: 0 success, 1 computation failed, 2 bad usage or input.\n");

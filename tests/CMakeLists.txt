@@ -28,6 +28,6 @@ gtest_discover_tests(validation_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TE
 # The `eyesim` executable as a user runs it: exit codes, messages, JSON.
 add_executable(cli_tests integration/cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(cli_tests PRIVATE EYESIM_EXE="$<TARGET_FILE:eyesim>")
+target_compile_definitions(cli_tests PRIVATE EYESIM_EXE="$<TARGET_FILE:eyesim>" EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests eyesim)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)

@@ -2,6 +2,7 @@
 // the argument, and the JSON contract of DESIGN.md §5.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -131,6 +132,95 @@ TEST(Cli, ValidatePassesOnTheDefaultModel) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["failures"], 0);
   EXPECT_GE(j["rows"].size(), 10u);
+}
+
+TEST(Cli, InnervateJsonContract) {
+  const CliRun r = run("innervate --eye right --gaze 15,10 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["eye"], "right");
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_DOUBLE_EQ(j["target"]["az"].get<double>(), 15);
+  EXPECT_DOUBLE_EQ(j["target"]["el"].get<double>(), 10);
+  EXPECT_NEAR(j["pose"]["az"].get<double>(), 15, 1e-9);
+  EXPECT_NEAR(j["pose"]["el"].get<double>(), 10, 1e-9);
+  EXPECT_NEAR(j["target"]["t"].get<double>(), -1.3198, 1e-4);  // Listing: 2·atan(tan(-7.5°)·tan(5°)), extorsion
+  for (const char* m : {"LR", "MR", "SR", "IR", "SO", "IO"}) {
+    EXPECT_GE(j["activations"][m].get<double>(), 0.0);
+    EXPECT_GT(j["tensions_g"][m].get<double>(), 0.0);
+  }
+  EXPECT_GT(j["metabolic_W"].get<double>(), 0.0);
+  EXPECT_GT(j["solve_us"].get<double>(), 0.0);
+  // The abducting right eye uses its LR, not its MR.
+  EXPECT_GT(j["activations"]["LR"].get<double>(), j["activations"]["MR"].get<double>());
+  const auto ip = nlohmann::json::parse(run("innervate --gaze 15,10 --solver ipopt --json").out);
+  EXPECT_EQ(ip["solver"], "ipopt");
+  EXPECT_NEAR(ip["activations"]["LR"].get<double>(), j["activations"]["LR"].get<double>(), 1e-6);
+}
+
+TEST(Cli, InnervateUnreachableExitsOneWithNearestPose) {
+  // A model file whose LR can barely contract: 40° abduction is out of reach.
+  auto model = nlohmann::json::parse(run("model show --json").out);  // only to check the CLI works
+  ASSERT_EQ(model["model"], "openeyesim-2016");
+  std::FILE* in = std::fopen(EYESIM_SOURCE_DIR "/engine/models/openeyesim-2016.json", "r");
+  ASSERT_NE(in, nullptr);
+  std::string text;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) text.append(buf, n);
+  std::fclose(in);
+  auto j = nlohmann::json::parse(text);
+  j["muscles"]["LR"]["activation_cap"] = 0.02;
+  const std::string path = ::testing::TempDir() + "weak_lr_" + std::to_string(getpid()) + ".json";
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  std::fputs(j.dump().c_str(), out);
+  std::fclose(out);
+  const CliRun r = run("innervate --gaze 40,0 --model " + path + " --json");
+  std::remove(path.c_str());
+  EXPECT_EQ(r.code, 1);
+  const auto res = nlohmann::json::parse(r.out);
+  EXPECT_EQ(res["status"], "unreachable");
+  EXPECT_TRUE(res["has_nearest"].get<bool>());
+  EXPECT_LT(res["pose"]["az"].get<double>(), 40);
+  EXPECT_GT(res["pose"]["az"].get<double>(), 5);
+  EXPECT_NE(r.err.find("unreachable"), std::string::npos);
+}
+
+class InnervateBadInput : public ::testing::TestWithParam<BadArgs> {};
+INSTANTIATE_TEST_SUITE_P(
+    Cases, InnervateBadInput,
+    ::testing::Values(BadArgs{"", "--gaze"}, BadArgs{"--gaze 10", "expected 2"}, BadArgs{"--gaze 10,x", "--gaze"},
+                      BadArgs{"--gaze 80,0", "within"}, BadArgs{"--gaze 0,0 --objective lazy", "--objective"},
+                      BadArgs{"--gaze 0,0 --weights LR=1,MR=1,SR=1,IR=1,SO=1,IO=1", "needs --objective weighted"},
+                      BadArgs{"--gaze 0,0 --objective weighted", "--weights"},
+                      BadArgs{"--gaze 0,0 --objective weighted --weights LR=0,MR=1,SR=1,IR=1,SO=1,IO=1", "LR must be in"},
+                      BadArgs{"--gaze 0,0 --torsion sideways", "--torsion"},
+                      BadArgs{"--gaze 0,0 --objective metabolic --solver active-set", "--solver"},
+                      BadArgs{"--gaze 0,0 --objective tonic --tonic 2", "--tonic"}),
+    [](const auto& info) { return "case" + std::to_string(info.index); });
+
+TEST_P(InnervateBadInput, ExitsTwoAndNamesTheArgument) {
+  const CliRun r = run(std::string("innervate ") + GetParam().args + " --json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find(GetParam().message_contains), std::string::npos) << r.err;
+}
+
+TEST(Cli, MetabolicMapCsvAndJson) {
+  const CliRun csv = run("metabolic-map --grid 5 --csv");
+  ASSERT_EQ(csv.code, 0) << csv.err;
+  EXPECT_EQ(csv.out.rfind("LR,MR,status,h_deg,v_deg,t_deg,energy_J\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.out.begin(), csv.out.end(), '\n'), 26);  // header + 25 points
+  const auto j = nlohmann::json::parse(run("metabolic-map --grid 3 --json").out);
+  ASSERT_EQ(j["grid"].size(), 9u);
+  // More LR abducts (h < 0), more MR adducts, and holding costs energy.
+  const auto& lr_only = j["grid"][6];  // LR = 1, MR = 0
+  const auto& mr_only = j["grid"][2];  // LR = 0, MR = 1
+  EXPECT_LT(lr_only["h_deg"].get<double>(), -20);
+  EXPECT_GT(mr_only["h_deg"].get<double>(), 20);
+  EXPECT_GT(lr_only["energy_J"].get<double>(), j["grid"][0]["energy_J"].get<double>());
+  EXPECT_EQ(j["minimum_effort"].size(), 6u);
+  EXPECT_EQ(run("metabolic-map --grid 1").code, 2);
 }
 
 }  // namespace
