@@ -29,6 +29,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 set(EYESIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 add_subdirectory(engine)
+add_subdirectory(clinical)
 add_subdirectory(cli)
 
 if(EYESIM_BUILD_TESTS)

@@ -6,6 +6,7 @@ add_executable(eyesim
   cmd_statics.cpp
   cmd_validate.cpp
   cmd_innervate.cpp
-  cmd_metabolic_map.cpp)
-target_link_libraries(eyesim PRIVATE eyesim_engine nlohmann_json::nlohmann_json)
+  cmd_metabolic_map.cpp
+  cmd_hess.cpp)
+target_link_libraries(eyesim PRIVATE eyesim_clinical eyesim_engine nlohmann_json::nlohmann_json)
 target_compile_options(eyesim PRIVATE ${EYESIM_WARNINGS})

@@ -21,7 +21,7 @@ static equilibrium of muscles and orbital tissue at that pose.
   --torsion T       listing (default: Listing's law), free (the torsion that minimises the
                     objective), or a Fick torsion in degrees (+intorsion)
   --objective O     effort = sum a^2 (default); weighted = sum w a^2 (--weights, all six);
-                    tonic = sum (a - A0)^2 (--tonic, default 0.2); metabolic = Umberger heat rate
+                    tonic = sum (a - A0)^2 (--tonic, default 0.1); metabolic = Umberger heat rate
   --solver S        auto (active-set QP for quadratic objectives, Ipopt for metabolic),
                     active-set, or ipopt (the solver of record, ~5 ms)
   --model M         built-in model name or model .json file

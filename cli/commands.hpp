@@ -13,5 +13,6 @@ int run_statics(const Argv& args);
 int run_validate(const Argv& args);
 int run_innervate(const Argv& args);
 int run_metabolic_map(const Argv& args);
+int run_hess(const Argv& args);
 
 }  // namespace eyesim::cli

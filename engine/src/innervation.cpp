@@ -51,7 +51,7 @@ TorqueBalance compute_torque_balance(const EyeModel& eye, const FickAngles& q) {
     compute_muscle_path(p, eye.globe_radius, jet, false, path);
     // T = F_max·(a·f_L + f_PE) at zero velocity: split into the part per unit a and the rest.
     const MuscleTension t0 = compute_muscle_tension(p, path.length, 0.0);
-    const double per_a = t0.buckled ? 0.0 : p.max_isometric_force * t0.active_force_length;
+    const double per_a = t0.buckled ? 0.0 : p.max_isometric_force * p.active_force_scale * t0.active_force_length;
     tb.passive_tension[m] = t0.tension;
     tb.active_tension_per_a[m] = per_a;
     tb.norm_fiber_length[m] = t0.norm_fiber_length;

@@ -10,7 +10,7 @@
 #include "embedded_models.hpp"
 #include "eyesim/engine/units.hpp"
 #include "eyesim/engine/muscle_path.hpp"
-#include "json_reader.hpp"
+#include "eyesim/engine/detail/json_reader.hpp"
 
 namespace eyesim {
 namespace {

@@ -22,15 +22,16 @@ MuscleTension compute_muscle_tension(const MuscleParameters& m, double path_leng
   out.passive_force = fpe.y;
   const double F = m.max_isometric_force;
   // U = F_max·l_opt·(a·∫f_L + ∫f_PE), integrals from the curves' starts. Constant while slack.
+  const double ka = m.active_force_scale, kp = m.passive_force_scale;
   out.potential = F * l_opt *
-                  (a * m.curves.active_force_length.integral(out.norm_fiber_length) +
-                   m.curves.passive_force_length.integral(out.norm_fiber_length));
+                  (ka * a * m.curves.active_force_length.integral(out.norm_fiber_length) +
+                   kp * m.curves.passive_force_length.integral(out.norm_fiber_length));
   if (out.buckled) return out;  // a slack tendon transmits nothing
-  const double t = F * (a * fl.y * out.force_velocity + fpe.y);
+  const double t = F * (ka * a * fl.y * out.force_velocity + kp * fpe.y);
   if (t <= 0) return out;  // tension cannot push (curves are >= 0, but guard extrapolation)
   out.tension = t;
-  out.dtension_dactivation = F * fl.y * out.force_velocity;
-  if (!out.buckled) out.dtension_dlength = F * (a * fl.dydx * out.force_velocity + fpe.dydx) / l_opt;
+  out.dtension_dactivation = F * ka * fl.y * out.force_velocity;
+  out.dtension_dlength = F * (ka * a * fl.dydx * out.force_velocity + kp * fpe.dydx) / l_opt;
   return out;
 }
 

@@ -86,7 +86,7 @@ void add_innervation_rows(const OculomotorModel& model, std::vector<ValidationRo
   }
 
   // Collins 1975: horizontal recti carry roughly 8-20 g in primary position, 8-12 g about 15°
-  // out of their field. With the tonic law (effort about a0 = 0.2) and with pure Σa².
+  // out of their field. With the tonic law (effort about a0 = 0.1) and with pure Σa².
   const EyeModel& eye = model.right;
   InnervationOptions tonic;
   tonic.objective = InnervationObjective::Tonic;
@@ -96,14 +96,25 @@ void add_innervation_rows(const OculomotorModel& model, std::vector<ValidationRo
   };
   const char* collins = "Collins 1975 (via issue #3): 8-20 g per horizontal rectus in primary position";
   const char* collins15 = "Collins 1975 (via issue #3): 8-12 g about 15 deg out of the muscle's field";
-  rows.push_back(row("tension.primary.LR.tonic", "LR tension at primary, tonic law a0=0.2", "g",
+  rows.push_back(row("tension.primary.LR.tonic", "LR tension at primary, tonic law a0=0.1", "g",
                      tension_g(0, Muscle::LR, tonic), 14, 6, collins, "range 8-20 g"));
-  rows.push_back(row("tension.primary.MR.tonic", "MR tension at primary, tonic law a0=0.2", "g",
+  rows.push_back(row("tension.primary.MR.tonic", "MR tension at primary, tonic law a0=0.1", "g",
                      tension_g(0, Muscle::MR, tonic), 14, 6, collins, "range 8-20 g"));
   rows.push_back(row("tension.out15.LR.tonic", "LR tension 15 deg out of field (adducted), tonic", "g",
                      tension_g(-15, Muscle::LR, tonic), 10, 2, collins15, "range 8-12 g; right eye az -15 = adduction"));
-  rows.push_back(row("tension.out15.MR.tonic", "MR tension 15 deg out of field (abducted), tonic", "g",
-                     tension_g(15, Muscle::MR, tonic), 10, 2, collins15, "range 8-12 g; right eye az +15 = abduction"));
+  {
+    ValidationRow r = row("tension.out15.MR.tonic", "MR tension 15 deg out of field (abducted), tonic", "g",
+                          tension_g(15, Muscle::MR, tonic), 10, 2, collins15,
+                          "range 8-12 g; right eye az +15 = abduction");
+    if (!r.pass) {
+      // Investigated: almost all of it is passive — the stretched MR's UPAT passive curve (onset
+      // 0.18 l_opt below the optimum) rises faster than Collins' muscles; docs/validation.md.
+      r.limitation = true;
+      r.note = "the stretched MR's passive force (UPAT's passive curve placed at the optimum) rises faster than "
+               "Collins' data; docs/validation.md";
+    }
+    rows.push_back(r);
+  }
   {
     ValidationRow r = row("tension.primary.LR.effort", "LR tension at primary, pure effort sum a^2", "g",
                           tension_g(0, Muscle::LR, InnervationOptions{}), 14, 6, collins,

@@ -99,7 +99,9 @@ TEST(Innervation, AnswerHoldsTheTargetInStatics) {
       const FickAngles q = compute_listing_pose(deg(h), deg(v));
       const InnervationResult r = min_effort_innervation(eye, q);
       ASSERT_TRUE(r.solved());
-      const EquilibriumResult e = solve_equilibrium(eye, r.activations);
+      EquilibriumOptions tight;
+      tight.tolerance = 1e-13;  // N·m: statics must be solved tighter than the 1e-8 rad checked here
+      const EquilibriumResult e = solve_equilibrium(eye, r.activations, tight);
       ASSERT_TRUE(e.converged());
       EXPECT_NEAR(e.pose.h, q.h, 1e-8);
       EXPECT_NEAR(e.pose.v, q.v, 1e-8);

@@ -60,8 +60,8 @@ TEST(ModelIo, MaxContractionVelocityFromGlobeSpeed) {
   }
 }
 
-// curves.primary_norm_fiber_length = 0.88 places each muscle's curves so that its primary
-// fibre length reads 0.88 (UPAT's operating point), on both eyes.
+// curves.primary_norm_fiber_length (1.0 in the default model) places each muscle's curves so
+// that its primary fibre length reads that value, on both eyes (docs/model.md §Operating point).
 TEST(ModelIo, CurvesArePlacedAtThePrimaryOperatingPoint) {
   for (Side side : {Side::Right, Side::Left}) {
     const EyeModel& eye = test::default_model().eye(side);
@@ -69,8 +69,8 @@ TEST(ModelIo, CurvesArePlacedAtThePrimaryOperatingPoint) {
     compute_muscle_paths(eye, FickAngles{}, false, paths);
     for (Muscle mu : kAllMuscles) {
       const MuscleParameters& m = eye.muscle(mu);
-      EXPECT_NEAR(compute_muscle_tension(m, paths[mu].length, 0).norm_fiber_length, 0.88, 1e-12);
-      EXPECT_GT(m.curve_length_offset, 0.15);  // the paper's l_ts/l_opt alone give 1.09–1.15
+      EXPECT_NEAR(compute_muscle_tension(m, paths[mu].length, 0).norm_fiber_length, 1.0, 1e-12);
+      EXPECT_GT(m.curve_length_offset, 0.05);  // the paper's l_ts/l_opt alone give 1.09–1.15
     }
   }
 }

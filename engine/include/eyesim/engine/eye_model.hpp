@@ -29,6 +29,8 @@ struct MuscleParameters {
   double tendon_slack_length = 0;       ///< l_ts [m]
   double max_contraction_velocity = 0;  ///< v_max [l_opt/s]
   double activation_cap = 1.0;          ///< upper bound of the activation, in (0, 1]
+  double active_force_scale = 1.0;      ///< multiplies the active (contractile) force, >= 0
+  double passive_force_scale = 1.0;     ///< multiplies the passive force f_PE (fibrosis: > 1), >= 0
   /// δ: the force–length curves are read at l~ = (L − l_ts)/l_opt − δ (dimensionless). Set by
   /// the loader from the model's primary_norm_fiber_length (docs/model.md §Operating point);
   /// a fixed property of the muscle that clinical edits keep.

@@ -50,7 +50,10 @@ struct InnervationOptions {
   InnervationObjective objective = InnervationObjective::Effort;
   InnervationSolver solver = InnervationSolver::Auto;
   PerMuscle<double> weights = {{1, 1, 1, 1, 1, 1}};  ///< w_i for Weighted, > 0
-  double tonic_level = 0.2;                            ///< a0 for Tonic
+  /// a0 for Tonic. 0.1 is the clinic's calibrated value: horizontal recti then carry ~11 g in
+  /// primary position and ~12 g 15° out of their field (Collins 1975: 8–20 g, 8–12 g);
+  /// docs/model.md §Innervation.
+  double tonic_level = 0.1;
   double tolerance = 1e-12;        ///< |torque residual| [N·m] the answer must meet (Ipopt: 1e-10)
   /// Optional warm start (a neighbouring solution) for Ipopt. ActiveSet does not need one: it
   /// converges in 2–8 Newton steps from zero multipliers.

@@ -1,7 +1,8 @@
 #pragma once
 /// Hill-type muscle with a rigid tendon, Millard 2012 curves (docs/model.md §Hill muscle):
 ///   l~ = (L - l_ts) / l_opt - δ,   v~ = dL/dt / (v_max·l_opt),
-///   T  = F_max·(a·f_L(l~)·f_V(v~) + f_PE(l~)) >= 0,
+///   T  = F_max·(k_a·a·f_L(l~)·f_V(v~) + k_p·f_PE(l~)) >= 0,
+/// (k_a, k_p: active_force_scale, passive_force_scale; 1 for a healthy muscle)
 /// where L is the path length, δ the muscle's curve_length_offset and a the activation.
 /// Below l~ = min_norm_active_fiber_length the rigid tendon is slack (buckled): no tension.
 #include "eyesim/engine/eye_model.hpp"

@@ -1,7 +1,11 @@
 #pragma once
 // A thin reader over nlohmann::json that remembers the JSON path of every value it hands out, so
-// every validation failure can name the field (STYLE.md §5). Private to the engine sources.
+// every validation failure can name the field (STYLE.md §5). Include it from .cpp files only (it
+// pulls in nlohmann/json). Paths are dotted ("muscles.SO.optimal_fiber_length_mm", model files)
+// or JSON pointers ("/eyes/right/surgeries/0/mm", patient files).
 #include <nlohmann/json.hpp>
+#include <cmath>
+#include <cstdio>
 #include <set>
 #include <string>
 
@@ -10,12 +14,31 @@
 
 namespace eyesim::detail {
 
+enum class PathStyle { Dotted, Pointer };
+
+inline std::string join_path(const std::string& base, const std::string& key, PathStyle style) {
+  if (style == PathStyle::Pointer) return base + "/" + key;
+  return base.empty() ? key : base + "." + key;
+}
+inline std::string index_path(const std::string& base, size_t i, PathStyle style) {
+  return style == PathStyle::Pointer ? base + "/" + std::to_string(i) : base + "[" + std::to_string(i) + "]";
+}
+
 class JsonObject {
  public:
-  JsonObject(const nlohmann::json& j, std::string path) : j_(j), path_(std::move(path)) {
-    if (!j_.is_object()) throw InputError(path_.empty() ? "(top level)" : path_, "must be a JSON object");
+  JsonObject(const nlohmann::json& j, std::string path, PathStyle style = PathStyle::Dotted)
+      : j_(j), path_(std::move(path)), style_(style) {
+    if (!j_.is_object())
+      throw InputError(path_.empty() ? (style_ == PathStyle::Pointer ? "/" : "(top level)") : path_,
+                       "must be a JSON object");
   }
-  std::string child_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string child_path(const std::string& key) const { return join_path(path_, key, style_); }
+  PathStyle style() const { return style_; }
+  const nlohmann::json& json() const { return j_; }
+  const nlohmann::json& at(const std::string& key) const {
+    require(key);
+    return j_.at(key);
+  }
   bool has(const std::string& key) const { return j_.contains(key); }
   const std::string& path() const { return path_; }
 
@@ -27,7 +50,7 @@ class JsonObject {
 
   JsonObject object(const std::string& key) const {
     require(key);
-    return JsonObject(j_.at(key), child_path(key));
+    return JsonObject(j_.at(key), child_path(key), style_);
   }
   double number(const std::string& key) const {
     require(key);
@@ -77,9 +100,10 @@ class JsonObject {
     if (!v.is_array() || v.size() != 3) throw InputError(child_path(key), "must be an array of 3 numbers");
     Vec3 out;
     for (int i = 0; i < 3; ++i) {
-      if (!v[i].is_number()) throw InputError(child_path(key) + "[" + std::to_string(i) + "]", "must be a number");
+      const std::string where = index_path(child_path(key), static_cast<size_t>(i), style_);
+      if (!v[i].is_number()) throw InputError(where, "must be a number");
       out[i] = v[i].get<double>();
-      if (!std::isfinite(out[i])) throw InputError(child_path(key) + "[" + std::to_string(i) + "]", "must be finite");
+      if (!std::isfinite(out[i])) throw InputError(where, "must be finite");
     }
     return out;
   }
@@ -95,6 +119,7 @@ class JsonObject {
   }
   const nlohmann::json& j_;
   std::string path_;
+  PathStyle style_;
 };
 
 }  // namespace eyesim::detail

@@ -1,0 +1,61 @@
+#pragma once
+/// A patient's two eyes as models (docs/clinical.md §Disorders, §Surgery): the base model edited
+/// by the patient's free parameter edits, disorders and surgeries — every one a parameter edit,
+/// never a special case inside a solver — plus each eye's healthy reference (the same anatomy
+/// without disorders, surgeries or edits) and its innervation map.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "eyesim/clinical/patient.hpp"
+#include "eyesim/engine/eye_model.hpp"
+
+namespace eyesim::clinical {
+
+/// How nerve commands reach the muscles. u = the command vector (one entry per muscle: the
+/// activation a healthy eye would give that muscle), u0 = the reference command in primary
+/// position. Then a_i = clamp(g_i·(u0_i + p_i·((R·u)_i − u0_i)), 0, cap_i).
+/// R: routing (Duane co-innervation), g: gain (palsies), p: phasic gain (INO: only the change of
+/// command away from primary position is lost).
+struct InnervationMap {
+  Eigen::Matrix<double, kNumMuscles, kNumMuscles> routing =
+      Eigen::Matrix<double, kNumMuscles, kNumMuscles>::Identity();
+  PerMuscle<double> gain = {{1, 1, 1, 1, 1, 1}};
+  PerMuscle<double> phasic_gain = {{1, 1, 1, 1, 1, 1}};
+  MuscleActivations primary_command{};  ///< u0, set by build_patient_eyes
+};
+
+struct PatientEye {
+  EyeModel model;      ///< the patient's mechanics
+  EyeModel reference;  ///< healthy reference: base anatomy (incl. globe radius), nothing else
+  InnervationMap innervation;
+};
+
+struct PatientEyes {
+  OculomotorModel base;  ///< the model the patient's file names (IPD from the patient if given)
+  PatientEye right, left;
+  std::string scenario;  ///< "pre-op" or the scenario's name
+  const PatientEye& eye(Side s) const { return s == Side::Right ? right : left; }
+};
+
+/// Builds both eyes of `patient` with the surgeries of `scenario` added ("" or "pre-op": none).
+/// `reference_options` fixes the innervation law whose primary-position command is u0.
+/// Throws InputError naming the JSON pointer of an edit that cannot be applied (e.g. a
+/// transposition that would move an insertion onto the cornea) or "--scenario".
+PatientEyes build_patient_eyes(const Patient& patient, const std::string& scenario);
+
+/// The activations the patient's eye receives for command u (InnervationMap above).
+MuscleActivations route_innervation(const PatientEye& eye, const MuscleActivations& command);
+
+/// The single edits, exposed for tests and the planner. `where` names the patient-file field for
+/// errors. Each returns a new model; the input is not changed.
+EyeModel apply_surgery(const EyeModel& eye, const Surgery& s, const std::string& where);
+void apply_disorder(EyeModel& eye, InnervationMap& map, const Disorder& d);
+
+/// Surgical loss added to every resection (SEE++ rule: 5 mm resected ≈ 7 mm shortening).
+inline constexpr double kResectionSurgicalLossMm = 2.0;
+/// Angular radius of the cornea on the globe, asin(5.5 mm / 12 mm): an insertion may not move
+/// closer than this to the anterior pole.
+inline constexpr double kCorneaAngularRadius = 0.4759;  // rad, 27.3°
+
+}  // namespace eyesim::clinical

@@ -1,0 +1,452 @@
+#include "eyesim/clinical/patient.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "embedded_patients.hpp"
+#include "eyesim/engine/detail/json_reader.hpp"
+
+namespace eyesim::clinical {
+namespace {
+
+using detail::JsonObject;
+using detail::PathStyle;
+using nlohmann::json;
+using ordered = nlohmann::ordered_json;
+
+const std::set<std::string> kDisorderTypes = {"muscle_palsy", "nerve_palsy", "ino", "duane",
+                                              "restriction", "brown", "pulley_displacement"};
+const std::set<std::string> kSurgeryTypes = {"recession", "advancement", "resection", "plication",
+                                             "tangential_shift", "transposition", "faden"};
+
+// Largest recessions that do not limit motility (Harcourt 1988; reference/clinical-conventions.md
+// c4). Beyond them a warning; beyond kMaxRecessionMm an error.
+double harcourt_limit_mm(Muscle m) {
+  switch (m) {
+    case Muscle::SR: case Muscle::IR: return 5.0;
+    case Muscle::MR: return 5.5;
+    case Muscle::LR: return 8.0;
+    default: return 8.0;
+  }
+}
+constexpr double kMaxRecessionMm = 15;    // supramaximal tables stop at 12.5 mm (LR)
+constexpr double kMaxResectionMm = 14;    // tables: up to 12.5 mm
+constexpr double kMaxAdvancementMm = 8;   // the insertion would reach the limbus
+constexpr double kMaxTangentialMm = 10;
+constexpr double kMaxFadenMm = 20;
+constexpr double kMaxPulleyShiftMm = 5;
+
+Muscle read_muscle(const JsonObject& o, const std::string& key) {
+  const std::string name = o.string(key);
+  const auto m = muscle_from_name(name);
+  if (!m) throw InputError(o.child_path(key), "unknown muscle \"" + name + "\" (use LR, MR, SR, IR, SO, IO)");
+  return *m;
+}
+
+double severity(const JsonObject& o) { return o.in_range("severity", 0, 1); }
+
+Disorder read_disorder(const JsonObject& o) {
+  Disorder d;
+  d.type = o.string("type");
+  if (!kDisorderTypes.count(d.type))
+    throw InputError(o.child_path("type"), "unknown disorder \"" + d.type +
+                                               "\" (muscle_palsy, nerve_palsy, ino, duane, restriction, brown, "
+                                               "pulley_displacement)");
+  if (d.type == "muscle_palsy" || d.type == "restriction") {
+    o.allow_only({"type", "muscle", "severity", "note"});
+    d.muscle = read_muscle(o, "muscle");
+    d.severity = severity(o);
+  } else if (d.type == "nerve_palsy") {
+    o.allow_only({"type", "nerve", "severity", "division", "note"});
+    d.nerve = o.string("nerve");
+    if (d.nerve != "III" && d.nerve != "IV" && d.nerve != "VI")
+      throw InputError(o.child_path("nerve"), "must be III, IV or VI, got \"" + d.nerve + "\"");
+    d.severity = severity(o);
+    if (o.has("division")) {
+      if (d.nerve != "III") throw InputError(o.child_path("division"), "only a III nerve palsy has a division");
+      d.division = o.string("division");
+      if (d.division != "superior" && d.division != "inferior")
+        throw InputError(o.child_path("division"), "must be superior or inferior, got \"" + d.division + "\"");
+    }
+  } else if (d.type == "ino" || d.type == "brown") {
+    o.allow_only({"type", "severity", "note"});
+    d.severity = severity(o);
+  } else if (d.type == "duane") {
+    o.allow_only({"type", "duane_type", "severity", "note"});
+    const double t = o.number("duane_type");
+    if (t != 1 && t != 2 && t != 3) throw InputError(o.child_path("duane_type"), "must be 1, 2 or 3");
+    d.duane_type = static_cast<int>(t);
+    d.severity = severity(o);
+  } else {  // pulley_displacement
+    o.allow_only({"type", "muscle", "dx_mm", "dy_mm", "dz_mm", "note"});
+    d.muscle = read_muscle(o, "muscle");
+    const char* keys[3] = {"dx_mm", "dy_mm", "dz_mm"};
+    for (int k = 0; k < 3; ++k)
+      d.displacement_mm[k] = o.has(keys[k]) ? o.in_range(keys[k], -kMaxPulleyShiftMm, kMaxPulleyShiftMm) : 0.0;
+  }
+  return d;
+}
+
+Surgery read_surgery(const JsonObject& o, std::vector<std::string>* warnings) {
+  Surgery s;
+  s.type = o.string("type");
+  if (!kSurgeryTypes.count(s.type))
+    throw InputError(o.child_path("type"), "unknown surgery \"" + s.type +
+                                               "\" (recession, advancement, resection, plication, tangential_shift, "
+                                               "transposition, faden)");
+  if (s.type == "transposition") {
+    o.allow_only({"type", "procedure", "note"});
+    s.procedure = o.string("procedure");
+    if (s.procedure != "hummelsheim" && s.procedure != "jensen" && s.procedure != "knapp")
+      throw InputError(o.child_path("procedure"), "must be hummelsheim, jensen or knapp, got \"" + s.procedure + "\"");
+    return s;
+  }
+  o.allow_only({"type", "muscle", "mm", "note"});
+  s.muscle = read_muscle(o, "muscle");
+  const std::string where = o.child_path("mm");
+  if (s.type == "tangential_shift") {
+    s.mm = o.in_range("mm", -kMaxTangentialMm, kMaxTangentialMm);
+    return s;
+  }
+  s.mm = o.positive("mm");
+  const double limit = s.type == "recession"     ? kMaxRecessionMm
+                       : s.type == "advancement" ? kMaxAdvancementMm
+                       : s.type == "faden"       ? kMaxFadenMm
+                                                 : kMaxResectionMm;
+  if (s.mm > limit)
+    throw InputError(where, "a " + s.type + " of " + JsonObject::fmt(s.mm) + " mm is beyond what is surgically " +
+                                "possible (at most " + JsonObject::fmt(limit) + " mm)");
+  if (warnings && s.type == "recession" && s.mm > harcourt_limit_mm(*s.muscle))
+    warnings->push_back(where + ": a " + JsonObject::fmt(s.mm) + " mm " + std::string(muscle_name(*s.muscle)) +
+                        " recession exceeds Harcourt's limit of " + JsonObject::fmt(harcourt_limit_mm(*s.muscle)) +
+                        " mm without restricting motility");
+  return s;
+}
+
+template <class T, class F>
+std::vector<T> read_array(const JsonObject& parent, const std::string& key, F&& each) {
+  std::vector<T> out;
+  if (!parent.has(key)) return out;
+  const json& a = parent.at(key);
+  const std::string path = parent.child_path(key);
+  if (!a.is_array()) throw InputError(path, "must be an array");
+  for (size_t i = 0; i < a.size(); ++i) out.push_back(each(JsonObject(a[i], path + "/" + std::to_string(i), PathStyle::Pointer)));
+  return out;
+}
+
+MuscleEdit read_edit(const JsonObject& o) {
+  o.allow_only({"innervation_scale", "contractile_scale", "passive_stiffness_scale", "max_force_scale",
+                "origin_shift_mm", "pulley_shift_mm", "insertion_shift_mm", "optimal_fiber_length_change_mm",
+                "tendon_length_change_mm", "note"});
+  MuscleEdit e;
+  if (o.has("innervation_scale")) e.innervation_scale = o.in_range("innervation_scale", 0, 1);
+  if (o.has("contractile_scale")) e.contractile_scale = o.in_range("contractile_scale", 0, 3);
+  if (o.has("passive_stiffness_scale")) e.passive_stiffness_scale = o.in_range("passive_stiffness_scale", 0, 20);
+  if (o.has("max_force_scale")) e.max_force_scale = o.in_range("max_force_scale", 0, 3);
+  auto shift = [&](const char* key, Vec3& out) {
+    if (!o.has(key)) return;
+    out = o.vec3(key);
+    if (out.cwiseAbs().maxCoeff() > 5) throw InputError(o.child_path(key), "components must be within ±5 mm");
+  };
+  shift("origin_shift_mm", e.origin_shift_mm);
+  shift("pulley_shift_mm", e.pulley_shift_mm);
+  shift("insertion_shift_mm", e.insertion_shift_mm);
+  if (o.has("optimal_fiber_length_change_mm"))
+    e.optimal_fiber_length_change_mm = o.in_range("optimal_fiber_length_change_mm", -10, 10);
+  if (o.has("tendon_length_change_mm")) e.tendon_length_change_mm = o.in_range("tendon_length_change_mm", -10, 10);
+  return e;
+}
+
+EyeSpec read_eye(const JsonObject& o, std::vector<std::string>* warnings) {
+  o.allow_only({"disorders", "surgeries", "muscles", "globe_radius_mm", "innervation_routing", "note"});
+  EyeSpec e;
+  e.disorders = read_array<Disorder>(o, "disorders", [](const JsonObject& d) { return read_disorder(d); });
+  e.surgeries = read_array<Surgery>(o, "surgeries", [&](const JsonObject& s) { return read_surgery(s, warnings); });
+  if (o.has("muscles")) {
+    const JsonObject ms = o.object("muscles");
+    for (auto it = ms.json().begin(); it != ms.json().end(); ++it) {
+      const auto m = muscle_from_name(it.key());
+      if (!m) throw InputError(ms.child_path(it.key()), "unknown muscle (use LR, MR, SR, IR, SO, IO)");
+      e.muscles[*m] = read_edit(ms.object(it.key()));
+    }
+  }
+  if (o.has("globe_radius_mm")) e.globe_radius_mm = o.in_range("globe_radius_mm", 10, 14);
+  if (o.has("innervation_routing")) {
+    const json& r = o.at("innervation_routing");
+    const std::string path = o.child_path("innervation_routing");
+    if (!r.is_array() || r.size() != kNumMuscles) throw InputError(path, "must be a 6×6 array (rows LR..IO)");
+    std::array<std::array<double, kNumMuscles>, kNumMuscles> m{};
+    for (int i = 0; i < kNumMuscles; ++i) {
+      const std::string row = path + "/" + std::to_string(i);
+      if (!r[i].is_array() || r[i].size() != kNumMuscles) throw InputError(row, "must be an array of 6 numbers");
+      for (int j = 0; j < kNumMuscles; ++j) {
+        if (!r[i][j].is_number()) throw InputError(row + "/" + std::to_string(j), "must be a number");
+        m[i][j] = r[i][j].get<double>();
+        if (!(m[i][j] >= 0 && m[i][j] <= 1.5))
+          throw InputError(row + "/" + std::to_string(j), "must be in [0, 1.5]");
+      }
+    }
+    e.routing = m;
+  }
+  return e;
+}
+
+void check_measured(const json& m, const std::string& path) {
+  if (!m.is_object()) throw InputError(path, "must be an object");
+  for (auto it = m.begin(); it != m.end(); ++it)
+    if (it.key() != "charts" && it.key() != "note" && it.key() != "date")
+      throw InputError(path + "/" + it.key(), "unknown field");
+  if (!m.contains("charts")) return;
+  const json& charts = m["charts"];
+  if (!charts.is_array()) throw InputError(path + "/charts", "must be an array");
+  for (size_t c = 0; c < charts.size(); ++c) {
+    const std::string cp = path + "/charts/" + std::to_string(c);
+    if (!charts[c].is_object()) throw InputError(cp, "must be an object");
+    const json& ch = charts[c];
+    if (!ch.contains("fixing") || !ch["fixing"].is_string() ||
+        (ch["fixing"] != "right" && ch["fixing"] != "left"))
+      throw InputError(cp + "/fixing", "must be \"right\" or \"left\"");
+    if (!ch.contains("points") || !ch["points"].is_array()) throw InputError(cp + "/points", "must be an array");
+    for (size_t i = 0; i < ch["points"].size(); ++i) {
+      const std::string pp = cp + "/points/" + std::to_string(i);
+      const json& pt = ch["points"][i];
+      if (!pt.is_object()) throw InputError(pp, "must be an object");
+      auto angles = [&](const char* key, const char* a, const char* b) {
+        if (!pt.contains(key)) return false;
+        const json& v = pt[key];
+        if (!v.is_object() || !v.contains(a) || !v.contains(b) || !v[a].is_number() || !v[b].is_number())
+          throw InputError(pp + "/" + key, std::string("must be {\"") + a + "\": deg, \"" + b + "\": deg}");
+        return true;
+      };
+      if (!angles("target", "az", "el")) throw InputError(pp + "/target", "is missing");
+      if (!angles("following_eye", "az", "el") && !angles("deviation", "hd", "vd"))
+        throw InputError(pp, "needs following_eye {az, el} or deviation {hd, vd}");
+    }
+  }
+}
+
+ordered surgery_json(const Surgery& s) {
+  ordered j;
+  j["type"] = s.type;
+  if (s.type == "transposition") {
+    j["procedure"] = s.procedure;
+  } else {
+    j["muscle"] = std::string(muscle_name(*s.muscle));
+    j["mm"] = s.mm;
+  }
+  return j;
+}
+
+ordered disorder_json(const Disorder& d) {
+  ordered j;
+  j["type"] = d.type;
+  if (d.muscle) j["muscle"] = std::string(muscle_name(*d.muscle));
+  if (d.type == "nerve_palsy") j["nerve"] = d.nerve;
+  if (!d.division.empty()) j["division"] = d.division;
+  if (d.type == "duane") j["duane_type"] = d.duane_type;
+  if (d.type == "pulley_displacement") {
+    j["dx_mm"] = d.displacement_mm.x();
+    j["dy_mm"] = d.displacement_mm.y();
+    j["dz_mm"] = d.displacement_mm.z();
+  } else {
+    j["severity"] = d.severity;
+  }
+  return j;
+}
+
+ordered eye_json(const EyeSpec& e) {
+  ordered j = ordered::object();
+  if (!e.disorders.empty()) {
+    j["disorders"] = ordered::array();
+    for (const auto& d : e.disorders) j["disorders"].push_back(disorder_json(d));
+  }
+  if (!e.surgeries.empty()) {
+    j["surgeries"] = ordered::array();
+    for (const auto& s : e.surgeries) j["surgeries"].push_back(surgery_json(s));
+  }
+  if (!e.muscles.empty()) {
+    ordered ms = ordered::object();
+    const MuscleEdit none;
+    for (const auto& [m, ed] : e.muscles) {
+      ordered x = ordered::object();
+      if (ed.innervation_scale != none.innervation_scale) x["innervation_scale"] = ed.innervation_scale;
+      if (ed.contractile_scale != none.contractile_scale) x["contractile_scale"] = ed.contractile_scale;
+      if (ed.passive_stiffness_scale != none.passive_stiffness_scale) x["passive_stiffness_scale"] = ed.passive_stiffness_scale;
+      if (ed.max_force_scale != none.max_force_scale) x["max_force_scale"] = ed.max_force_scale;
+      auto v3 = [](const Vec3& v) { return ordered::array({v.x(), v.y(), v.z()}); };
+      if (ed.origin_shift_mm != none.origin_shift_mm) x["origin_shift_mm"] = v3(ed.origin_shift_mm);
+      if (ed.pulley_shift_mm != none.pulley_shift_mm) x["pulley_shift_mm"] = v3(ed.pulley_shift_mm);
+      if (ed.insertion_shift_mm != none.insertion_shift_mm) x["insertion_shift_mm"] = v3(ed.insertion_shift_mm);
+      if (ed.optimal_fiber_length_change_mm != 0) x["optimal_fiber_length_change_mm"] = ed.optimal_fiber_length_change_mm;
+      if (ed.tendon_length_change_mm != 0) x["tendon_length_change_mm"] = ed.tendon_length_change_mm;
+      ms[std::string(muscle_name(m))] = x;
+    }
+    j["muscles"] = ms;
+  }
+  if (e.globe_radius_mm) j["globe_radius_mm"] = *e.globe_radius_mm;
+  if (e.routing) {
+    ordered r = ordered::array();
+    for (const auto& row : *e.routing) r.push_back(ordered(row));
+    j["innervation_routing"] = r;
+  }
+  return j;
+}
+
+}  // namespace
+
+Patient parse_patient_json(const std::string& text, std::vector<std::string>* warnings) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError("/", std::string("not valid JSON: ") + e.what());
+  }
+  const JsonObject top(doc, "", PathStyle::Pointer);
+  top.allow_only({"schema", "id", "name", "notes", "model", "ipd_mm", "eyes", "scenarios", "measured"});
+  const std::string schema = top.string("schema");
+  if (schema != "eyesim.patient/1") throw InputError("/schema", "must be \"eyesim.patient/1\", got \"" + schema + "\"");
+  Patient p;
+  p.id = top.string("id");
+  if (p.id.empty() || p.id.size() > 64 ||
+      p.id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
+    throw InputError("/id", "must be 1-64 characters of letters, digits, '-' or '_'");
+  p.name = top.string_or("name", "");
+  p.notes = top.string_or("notes", "");
+  p.model = top.string_or("model", p.model);
+  if (p.model.empty()) throw InputError("/model", "must not be empty");
+  if (top.has("ipd_mm")) p.ipd_mm = top.in_range("ipd_mm", 40, 80);
+  if (top.has("eyes")) {
+    const JsonObject eyes = top.object("eyes");
+    eyes.allow_only({"right", "left"});
+    if (eyes.has("right")) p.right = read_eye(eyes.object("right"), warnings);
+    if (eyes.has("left")) p.left = read_eye(eyes.object("left"), warnings);
+  }
+  if (top.has("scenarios")) {
+    const JsonObject sc = top.object("scenarios");
+    for (auto it = sc.json().begin(); it != sc.json().end(); ++it) {
+      if (it.key() == "pre-op" || it.key().empty())
+        throw InputError(sc.child_path(it.key()), "\"pre-op\" is the patient without a plan and cannot be redefined");
+      const JsonObject s = sc.object(it.key());
+      s.allow_only({"description", "right", "left"});
+      Scenario scen;
+      scen.description = s.string_or("description", "");
+      auto surgeries_of = [&](const char* side) {
+        if (!s.has(side)) return std::vector<Surgery>{};
+        const JsonObject e = s.object(side);
+        e.allow_only({"surgeries"});
+        return read_array<Surgery>(e, "surgeries", [&](const JsonObject& x) { return read_surgery(x, warnings); });
+      };
+      scen.surgeries_right = surgeries_of("right");
+      scen.surgeries_left = surgeries_of("left");
+      p.scenarios[it.key()] = scen;
+    }
+  }
+  if (top.has("measured")) {
+    check_measured(top.at("measured"), "/measured");
+    p.measured_json = top.at("measured").dump();
+  }
+  return p;
+}
+
+std::string patient_to_json(const Patient& p) {
+  ordered j;
+  j["schema"] = "eyesim.patient/1";
+  j["id"] = p.id;
+  if (!p.name.empty()) j["name"] = p.name;
+  if (!p.notes.empty()) j["notes"] = p.notes;
+  j["model"] = p.model;
+  if (p.ipd_mm) j["ipd_mm"] = *p.ipd_mm;
+  j["eyes"] = {{"right", eye_json(p.right)}, {"left", eye_json(p.left)}};
+  if (!p.scenarios.empty()) {
+    ordered sc = ordered::object();
+    for (const auto& [name, s] : p.scenarios) {
+      ordered x = ordered::object();
+      if (!s.description.empty()) x["description"] = s.description;
+      auto side = [](const std::vector<Surgery>& v) {
+        ordered arr = ordered::array();
+        for (const auto& su : v) arr.push_back(surgery_json(su));
+        return ordered{{"surgeries", arr}};
+      };
+      if (!s.surgeries_right.empty()) x["right"] = side(s.surgeries_right);
+      if (!s.surgeries_left.empty()) x["left"] = side(s.surgeries_left);
+      sc[name] = x;
+    }
+    j["scenarios"] = sc;
+  }
+  if (!p.measured_json.empty()) j["measured"] = ordered::parse(p.measured_json);
+  return j.dump(2) + "\n";
+}
+
+void save_patient_file(const std::string& path, const Patient& p) {
+  const std::string text = patient_to_json(p);
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw InputError(path, std::string("cannot write: ") + std::strerror(err));
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw InputError(path, std::string("cannot write: ") + std::strerror(err));
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw InputError(path, std::string("cannot replace: ") + std::strerror(err));
+  }
+}
+
+std::vector<std::string> builtin_patient_ids() {
+  std::vector<std::string> ids;
+  for (const auto& f : detail::embedded_patient_files()) ids.emplace_back(f.name);
+  return ids;
+}
+
+Patient load_patient(const std::string& name_or_path, std::vector<std::string>* warnings) {
+  const bool is_path = name_or_path.find('/') != std::string::npos ||
+                       (name_or_path.size() > 5 && name_or_path.ends_with(".json"));
+  if (!is_path) {
+    for (const auto& f : detail::embedded_patient_files())
+      if (f.name == name_or_path) return parse_patient_json(std::string(f.text), warnings);
+    std::string known;
+    for (const auto& n : builtin_patient_ids()) known += (known.empty() ? "" : ", ") + n;
+    throw InputError(name_or_path, "no such example patient (built-in: " + known + "; or give a path to a .json file)");
+  }
+  std::ifstream in(name_or_path, std::ios::binary);
+  if (!in) throw InputError(name_or_path, "cannot open patient file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  try {
+    return parse_patient_json(ss.str(), warnings);
+  } catch (const InputError& e) {
+    throw InputError(name_or_path + ":" + e.where(), e.reason());
+  }
+}
+
+std::vector<Surgery> scenario_surgeries(const Patient& p, const std::string& scenario, Side side) {
+  if (scenario.empty() || scenario == "pre-op") return {};
+  const auto it = p.scenarios.find(scenario);
+  if (it == p.scenarios.end()) {
+    std::string known = "pre-op";
+    for (const auto& [n, s] : p.scenarios) known += ", " + n;
+    throw InputError("--scenario", "patient " + p.id + " has no scenario \"" + scenario + "\" (" + known + ")");
+  }
+  return side == Side::Right ? it->second.surgeries_right : it->second.surgeries_left;
+}
+
+}  // namespace eyesim::clinical

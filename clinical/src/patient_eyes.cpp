@@ -1,0 +1,233 @@
+#include "eyesim/clinical/patient_eyes.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "eyesim/engine/innervation.hpp"
+#include "eyesim/engine/model_io.hpp"
+#include "eyesim/engine/muscle_path.hpp"
+#include "eyesim/engine/units.hpp"
+
+namespace eyesim::clinical {
+namespace {
+
+// A vector given in the canonical (right-eye) eye frame, expressed in this eye's O frame.
+Vec3 canonical_to_O(Side side, const Vec3& v) { return side == Side::Right ? v : mirror_to_left(v); }
+
+Vec3 mm(const Vec3& v) { return v * 1e-3; }
+
+// Rotates the insertion on the globe by arc angle phi towards the pulley (phi > 0) or away
+// (phi < 0), in the plane of centre, pulley and insertion (the muscle's plane at primary).
+Vec3 slide_along_arc(const Vec3& p_EIns, const Vec3& p_OPul, double phi) {
+  const Vec3 axis = p_EIns.cross(p_OPul).normalized();
+  return Eigen::AngleAxisd(phi, axis) * p_EIns;
+}
+
+// Great-circle interpolation of the insertion towards `to` by fraction f, keeping its radius.
+Vec3 slerp_towards(const Vec3& from, const Vec3& to, double f) {
+  const double angle = std::acos(std::clamp(from.normalized().dot(to.normalized()), -1.0, 1.0));
+  if (angle < 1e-9) return from;
+  const Vec3 axis = from.cross(to).normalized();
+  return Eigen::AngleAxisd(f * angle, axis) * from;
+}
+
+void check_off_cornea(const Vec3& p_EIns, Muscle m, const std::string& where) {
+  const double from_pole = std::acos(std::clamp(p_EIns.normalized().y(), -1.0, 1.0));
+  if (from_pole < kCorneaAngularRadius)
+    throw InputError(where, "moves the " + std::string(muscle_name(m)) + " insertion onto the cornea (" +
+                                std::to_string(units::rad_to_deg(from_pole)).substr(0, 4) +
+                                " deg from the corneal apex; the limbus is at 27.3 deg)");
+}
+
+// Shortens the muscle–tendon unit by x [m]: the tendon first, then the fibres (SEE++ rule).
+void shorten(MuscleParameters& m, double x) {
+  const double from_tendon = std::min(x, m.tendon_slack_length);
+  m.tendon_slack_length -= from_tendon;
+  const double rest = x - from_tendon;
+  if (rest > 0) {
+    const double old = m.optimal_fiber_length;
+    m.optimal_fiber_length = std::max(0.5 * old, old - rest);
+    m.max_contraction_velocity *= old / m.optimal_fiber_length;  // same absolute speed
+  }
+}
+
+}  // namespace
+
+MuscleActivations route_innervation(const PatientEye& eye, const MuscleActivations& u) {
+  const InnervationMap& map = eye.innervation;
+  Eigen::Matrix<double, kNumMuscles, 1> uv;
+  for (int i = 0; i < kNumMuscles; ++i) uv[i] = u.values[i];
+  const Eigen::Matrix<double, kNumMuscles, 1> routed = map.routing * uv;
+  MuscleActivations a;
+  for (Muscle m : kAllMuscles) {
+    const int i = static_cast<int>(m);
+    const double u0 = map.primary_command[m];
+    const double x = map.gain[m] * (u0 + map.phasic_gain[m] * (routed[i] - u0));
+    a[m] = std::clamp(x, 0.0, eye.model.muscles[m].activation_cap);
+  }
+  return a;
+}
+
+void apply_disorder(EyeModel& eye, InnervationMap& map, const Disorder& d) {
+  const double s = d.severity;
+  auto weaken = [&](Muscle m) {
+    map.gain[m] *= 1 - s;
+    eye.muscles[m].activation_cap = std::min(eye.muscles[m].activation_cap, 1 - s);
+  };
+  if (d.type == "muscle_palsy") {
+    weaken(*d.muscle);
+  } else if (d.type == "nerve_palsy") {
+    if (d.nerve == "VI") weaken(Muscle::LR);
+    if (d.nerve == "IV") weaken(Muscle::SO);
+    if (d.nerve == "III") {
+      if (d.division != "inferior") weaken(Muscle::SR);  // superior division: SR (and levator)
+      if (d.division != "superior") {
+        weaken(Muscle::MR);
+        weaken(Muscle::IR);
+        weaken(Muscle::IO);
+      }
+    }
+  } else if (d.type == "ino") {
+    map.phasic_gain[Muscle::MR] *= 1 - s;  // the MLF's adduction command for version is lost
+  } else if (d.type == "duane") {
+    const int lr = static_cast<int>(Muscle::LR), mr = static_cast<int>(Muscle::MR);
+    if (d.duane_type == 1 || d.duane_type == 3) map.routing(lr, lr) *= 1 - s;  // no VI command
+    if (d.duane_type == 2 || d.duane_type == 3) map.routing(lr, mr) += s;      // LR fires with the MR
+  } else if (d.type == "restriction") {
+    eye.muscles[*d.muscle].passive_force_scale *= 1 + 4 * s;  // severity 1: five times as stiff
+  } else if (d.type == "brown") {
+    eye.muscles[Muscle::SO].passive_force_scale *= 1 + 9 * s;  // tendon cannot slide: SO resists stretch
+  } else if (d.type == "pulley_displacement") {
+    eye.muscles[*d.muscle].p_OPul += canonical_to_O(eye.side, mm(d.displacement_mm));
+  }
+}
+
+EyeModel apply_surgery(const EyeModel& in, const Surgery& s, const std::string& where) {
+  EyeModel eye = in;
+  auto moved = [&](Muscle m) { check_off_cornea(eye.muscles[m].p_EIns, m, where); };
+  if (s.type == "transposition") {
+    const Vec3 lr = eye.muscles[Muscle::LR].p_EIns, sr = eye.muscles[Muscle::SR].p_EIns;
+    if (s.procedure == "hummelsheim" || s.procedure == "jensen") {
+      // Temporal halves of SR and IR to the LR: one muscle half-way stands for the two halves.
+      for (Muscle m : {Muscle::SR, Muscle::IR}) {
+        eye.muscles[m].p_EIns = slerp_towards(eye.muscles[m].p_EIns, lr, 0.5);
+        if (s.procedure == "jensen")  // union sutures also pull the bellies towards the LR
+          eye.muscles[m].p_OPul += 0.3 * (eye.muscles[Muscle::LR].p_OPul - eye.muscles[m].p_OPul);
+        moved(m);
+      }
+    } else {  // knapp: MR and LR moved up to flank the SR insertion
+      for (Muscle m : {Muscle::MR, Muscle::LR}) {
+        eye.muscles[m].p_EIns = slerp_towards(eye.muscles[m].p_EIns, sr, 0.8);
+        moved(m);
+      }
+    }
+    return eye;
+  }
+  const Muscle m = *s.muscle;
+  MuscleParameters& p = eye.muscles[m];
+  const double b = p.p_EIns.norm();
+  const double x = units::mm_to_m(s.mm);
+  if (s.type == "recession" || s.type == "advancement") {
+    p.p_EIns = slide_along_arc(p.p_EIns, p.p_OPul, (s.type == "recession" ? 1 : -1) * x / b);
+    moved(m);
+  } else if (s.type == "resection") {
+    shorten(p, x + units::mm_to_m(kResectionSurgicalLossMm));
+  } else if (s.type == "plication") {
+    shorten(p, x);
+  } else if (s.type == "tangential_shift") {
+    // + moves the insertion the way an intorsion of the globe would move it, perpendicular to the
+    // muscle's plane (SEE++: + towards intorsion).
+    const Vec3 n = p.p_EIns.cross(p.p_OPul).normalized();
+    const Vec3 w_intorsion = compute_angular_velocity_jacobian(eye.side, FickAngles{}).col(2);
+    const double sign = w_intorsion.cross(p.p_EIns).dot(n) >= 0 ? 1.0 : -1.0;
+    const double phi = x / b;
+    p.p_EIns = b * (std::cos(phi) * p.p_EIns.normalized() + std::sin(phi) * sign * n);
+    moved(m);
+  } else if (s.type == "faden") {
+    // Sutured to the globe x behind the insertion: the muscle acts from there, and the arc from
+    // the suture to the insertion is a fixed part of its length.
+    p.p_EIns = slide_along_arc(p.p_EIns, p.p_OPul, x / b);
+    p.tendon_slack_length -= x;
+  }
+  return eye;
+}
+
+namespace {
+
+void apply_edits(EyeModel& eye, InnervationMap& map, const EyeSpec& spec) {
+  for (const auto& [m, e] : spec.muscles) {
+    MuscleParameters& p = eye.muscles[m];
+    map.gain[m] *= e.innervation_scale;
+    p.active_force_scale *= e.contractile_scale;
+    p.passive_force_scale *= e.passive_stiffness_scale;
+    p.max_isometric_force *= e.max_force_scale;
+    p.p_OOri += canonical_to_O(eye.side, mm(e.origin_shift_mm));
+    p.p_OPul += canonical_to_O(eye.side, mm(e.pulley_shift_mm));
+    const double b = p.p_EIns.norm();
+    p.p_EIns = (p.p_EIns + canonical_to_O(eye.side, mm(e.insertion_shift_mm))).normalized() * b;
+    if (e.optimal_fiber_length_change_mm != 0) {
+      const double old = p.optimal_fiber_length;
+      p.optimal_fiber_length = std::max(0.5 * old, old + units::mm_to_m(e.optimal_fiber_length_change_mm));
+      p.max_contraction_velocity *= old / p.optimal_fiber_length;
+    }
+    p.tendon_slack_length = std::max(0.0, p.tendon_slack_length + units::mm_to_m(e.tendon_length_change_mm));
+  }
+  if (spec.routing)
+    for (int i = 0; i < kNumMuscles; ++i)
+      for (int j = 0; j < kNumMuscles; ++j) map.routing(i, j) = (*spec.routing)[i][j];
+}
+
+EyeModel with_globe_radius(const EyeModel& base, const std::optional<double>& radius_mm) {
+  EyeModel eye = base;
+  if (!radius_mm) return eye;
+  const double f = units::mm_to_m(*radius_mm) / base.globe_radius;
+  eye.globe_radius *= f;
+  for (Muscle m : kAllMuscles) {
+    eye.muscles[m].p_EIns *= f;
+    eye.muscles[m].p_OPul *= f;
+  }
+  eye.tissue.k_linear *= f;  // the seed's P acts at the globe surface
+  eye.tissue.k_cubic *= f;
+  return eye;
+}
+
+PatientEye build_eye(const OculomotorModel& base, const Patient& p, Side side, const std::string& scenario) {
+  const EyeSpec& spec = p.eye(side);
+  const std::string eye_path = std::string("/eyes/") + std::string(side_name(side));
+  PatientEye out;
+  out.reference = with_globe_radius(base.eye(side), spec.globe_radius_mm);
+  out.model = out.reference;
+  apply_edits(out.model, out.innervation, spec);
+  for (const Disorder& d : spec.disorders) apply_disorder(out.model, out.innervation, d);
+  for (size_t i = 0; i < spec.surgeries.size(); ++i)
+    out.model = apply_surgery(out.model, spec.surgeries[i], eye_path + "/surgeries/" + std::to_string(i));
+  const std::vector<Surgery> planned = scenario_surgeries(p, scenario, side);
+  for (size_t i = 0; i < planned.size(); ++i)
+    out.model = apply_surgery(out.model, planned[i],
+                              "/scenarios/" + scenario + "/" + std::string(side_name(side)) + "/surgeries/" +
+                                  std::to_string(i));
+  // u0: the reference eye's command in primary position under the clinic's innervation law.
+  InnervationOptions tonic;
+  tonic.objective = InnervationObjective::Tonic;
+  const InnervationResult primary = min_effort_innervation(out.reference, FickAngles{}, tonic);
+  out.innervation.primary_command = primary.activations;
+  return out;
+}
+
+}  // namespace
+
+PatientEyes build_patient_eyes(const Patient& p, const std::string& scenario) {
+  PatientEyes eyes;
+  try {
+    eyes.base = load_model(p.model);
+  } catch (const InputError& e) {
+    throw InputError("/model", e.reason());
+  }
+  if (p.ipd_mm) eyes.base.interpupillary_distance = units::mm_to_m(*p.ipd_mm);
+  eyes.scenario = scenario.empty() ? "pre-op" : scenario;
+  eyes.right = build_eye(eyes.base, p, Side::Right, scenario);
+  eyes.left = build_eye(eyes.base, p, Side::Left, scenario);
+  return eyes;
+}
+
+}  // namespace eyesim::clinical
