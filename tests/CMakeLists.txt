@@ -31,3 +31,36 @@ target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtes
 target_compile_definitions(cli_tests PRIVATE EYESIM_EXE="$<TARGET_FILE:eyesim>" EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests eyesim)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+
+# Clinical layer: patients, edits, Hess.
+add_executable(clinical_tests
+  unit/clinical/patient_test.cpp
+  validation/hess_validation_test.cpp)
+target_include_directories(clinical_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(clinical_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(clinical_tests PRIVATE eyesim_clinical nlohmann_json::nlohmann_json GTest::gtest_main)
+gtest_discover_tests(clinical_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+
+# libFuzzer target for the patient loader, built with clang (scripts/setup installs clang-14 and
+# its fuzzer runtime); the test suite runs it for a bounded time on the example patients.
+find_program(EYESIM_CLANGXX NAMES clang++-14 clang++)
+if(EYESIM_CLANGXX)
+  set(FUZZ_EXE ${CMAKE_CURRENT_BINARY_DIR}/patient_fuzz)
+  get_target_property(JSON_INC nlohmann_json::nlohmann_json INTERFACE_INCLUDE_DIRECTORIES)
+  add_custom_command(
+    OUTPUT ${FUZZ_EXE}
+    COMMAND ${EYESIM_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+            -I${PROJECT_SOURCE_DIR}/clinical/include -I${PROJECT_SOURCE_DIR}/engine/include
+            -I${PROJECT_SOURCE_DIR}/clinical/src -I/usr/include/eigen3
+            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/patient_fuzz.cpp ${PROJECT_SOURCE_DIR}/clinical/src/patient.cpp
+            ${PROJECT_BINARY_DIR}/clinical/embedded_patients.cpp -o ${FUZZ_EXE}
+    DEPENDS fuzz/patient_fuzz.cpp ${PROJECT_SOURCE_DIR}/clinical/src/patient.cpp
+            ${PROJECT_BINARY_DIR}/clinical/embedded_patients.cpp
+    COMMENT "Building the patient fuzzer with clang"
+    VERBATIM)
+  add_custom_target(patient_fuzz ALL DEPENDS ${FUZZ_EXE})
+  add_dependencies(patient_fuzz eyesim_clinical)
+  add_test(NAME fuzz.patient_loader_bounded
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_bounded.sh ${FUZZ_EXE} ${PROJECT_SOURCE_DIR}/patients 20)
+  set_tests_properties(fuzz.patient_loader_bounded PROPERTIES TIMEOUT 120)
+endif()

@@ -114,7 +114,7 @@ Surgery read_surgery(const JsonObject& o, std::vector<std::string>* warnings) {
     s.mm = o.in_range("mm", -kMaxTangentialMm, kMaxTangentialMm);
     return s;
   }
-  s.mm = o.positive("mm");
+  s.mm = o.non_negative("mm");  // 0 is allowed and changes nothing
   const double limit = s.type == "recession"     ? kMaxRecessionMm
                        : s.type == "advancement" ? kMaxAdvancementMm
                        : s.type == "faden"       ? kMaxFadenMm

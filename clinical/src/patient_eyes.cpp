@@ -124,6 +124,7 @@ EyeModel apply_surgery(const EyeModel& in, const Surgery& s, const std::string& 
     return eye;
   }
   const Muscle m = *s.muscle;
+  if (s.mm == 0) return eye;  // a zero amount changes nothing
   MuscleParameters& p = eye.muscles[m];
   const double b = p.p_EIns.norm();
   const double x = units::mm_to_m(s.mm);
@@ -131,7 +132,7 @@ EyeModel apply_surgery(const EyeModel& in, const Surgery& s, const std::string& 
     p.p_EIns = slide_along_arc(p.p_EIns, p.p_OPul, (s.type == "recession" ? 1 : -1) * x / b);
     moved(m);
   } else if (s.type == "resection") {
-    shorten(p, x + units::mm_to_m(kResectionSurgicalLossMm));
+    if (x > 0) shorten(p, x + units::mm_to_m(kResectionSurgicalLossMm));
   } else if (s.type == "plication") {
     shorten(p, x);
   } else if (s.type == "tangential_shift") {
