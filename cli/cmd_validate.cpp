@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "eyesim/clinical/validation.hpp"
 #include "eyesim/engine/validation.hpp"
 #include "output.hpp"
 
@@ -25,7 +26,12 @@ int run_validate(const Argv& argv) {
   }
   if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
   const OculomotorModel model = load_model_option(args);
-  const std::vector<ValidationRow> rows = run_engine_validation(model);
+  std::vector<ValidationRow> rows = run_engine_validation(model);
+  // The clinical rows use the example patients, which name the built-in model.
+  if (!args.value("--model")) {
+    const std::vector<ValidationRow> clinical = clinical::run_clinical_validation();
+    rows.insert(rows.end(), clinical.begin(), clinical.end());
+  }
   int failures = 0;
   nlohmann::json j = nlohmann::json::array();
   for (const ValidationRow& r : rows) {

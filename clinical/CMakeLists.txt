@@ -15,6 +15,7 @@ add_library(eyesim_clinical
   src/patient.cpp
   src/patient_eyes.cpp
   src/hess.cpp
+  src/validation.cpp
   ${EMBEDDED_PATIENTS_CPP})
 target_include_directories(eyesim_clinical
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

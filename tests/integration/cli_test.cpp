@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -221,6 +222,96 @@ TEST(Cli, MetabolicMapCsvAndJson) {
   EXPECT_GT(lr_only["energy_J"].get<double>(), j["grid"][0]["energy_J"].get<double>());
   EXPECT_EQ(j["minimum_effort"].size(), 6u);
   EXPECT_EQ(run("metabolic-map --grid 1").code, 2);
+}
+
+// eyesim hess prints the JSON shape of DESIGN.md §5.
+TEST(Cli, HessJsonContract) {
+  const CliRun r = run("hess r-vi-palsy --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["patient"], "r-vi-palsy");
+  EXPECT_EQ(j["model"], "openeyesim-2016");
+  ASSERT_EQ(j["charts"].size(), 2u);
+  EXPECT_EQ(j["charts"][0]["fixing"], "right");
+  EXPECT_EQ(j["charts"][0]["plotted"], "left");
+  EXPECT_EQ(j["charts"][1]["fixing"], "left");
+  for (const auto& ch : j["charts"]) {
+    ASSERT_EQ(ch["points"].size(), 17u);
+    for (const auto& p : ch["points"]) {
+      EXPECT_TRUE(p["field"] == "inner" || p["field"] == "outer");
+      for (const char* k : {"az", "el"}) {
+        EXPECT_TRUE(p["target"][k].is_number());
+        EXPECT_TRUE(p["fixing_eye"][k].is_number());
+        EXPECT_TRUE(p["following_eye"][k].is_number());
+      }
+      EXPECT_TRUE(p["following_eye"]["torsion"].is_number());
+      for (const char* k : {"hd", "vd", "torsion", "hd_pd", "vd_pd"}) EXPECT_TRUE(p["deviation"][k].is_number()) << k;
+      EXPECT_TRUE(p["reachable"].is_boolean());
+      const double hd = p["deviation"]["hd"].get<double>() * 3.14159265358979 / 180;
+      EXPECT_NEAR(p["deviation"]["hd_pd"].get<double>(), 100 * std::tan(hd), 1e-6);
+    }
+  }
+  // Esotropia (HD > 0) in primary position with either eye fixing.
+  EXPECT_GT(j["charts"][1]["points"][4]["deviation"]["hd"].get<double>(), 2.0);
+  const CliRun one = run("hess r-vi-palsy --fixing left --json");
+  EXPECT_EQ(nlohmann::json::parse(one.out)["charts"].size(), 1u);
+}
+
+TEST(Cli, HessTextTableAndScenarios) {
+  const CliRun r = run("hess r-esotropia-plan --units pd");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("squint-angle table"), std::string::npos);
+  EXPECT_NE(r.out.find("prism dioptres"), std::string::npos);
+  const auto pre = nlohmann::json::parse(run("hess r-esotropia-plan --json").out);
+  const auto post = nlohmann::json::parse(run("hess r-esotropia-plan --scenario post-op --json").out);
+  EXPECT_EQ(post["scenario"], "post-op");
+  EXPECT_LT(std::abs(post["charts"][1]["points"][4]["deviation"]["hd"].get<double>()),
+            std::abs(pre["charts"][1]["points"][4]["deviation"]["hd"].get<double>()));
+  const CliRun list = run("hess --list");
+  EXPECT_NE(list.out.find("r-vi-palsy"), std::string::npos);
+}
+
+TEST(Cli, HessCustomTargetsFile) {
+  const std::string path = ::testing::TempDir() + "targets_" + std::to_string(getpid()) + ".json";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(R"([{"az": 10, "el": 5, "field": "mine"}, {"az": -20, "el": 0}])", f);
+  std::fclose(f);
+  const CliRun r = run("hess normal --targets " + path + " --json");
+  std::remove(path.c_str());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["charts"][0]["points"].size(), 2u);
+  EXPECT_EQ(j["charts"][0]["points"][0]["field"], "mine");
+}
+
+class HessBadInput : public ::testing::TestWithParam<BadArgs> {};
+INSTANTIATE_TEST_SUITE_P(
+    Cases, HessBadInput,
+    ::testing::Values(BadArgs{"", "PATIENT"}, BadArgs{"no-such-patient", "no such example patient"},
+                      BadArgs{"normal --fixing both-ways", "--fixing"}, BadArgs{"normal --units mm", "--units"},
+                      BadArgs{"r-esotropia-plan --scenario fantasy", "--scenario"},
+                      BadArgs{"normal --targets /nonexistent.json", "--targets"},
+                      BadArgs{"/nonexistent/patient.json", "cannot open"}),
+    [](const auto& info) { return "case" + std::to_string(info.index); });
+
+TEST_P(HessBadInput, ExitsTwoAndNamesTheArgument) {
+  const CliRun r = run(std::string("hess ") + GetParam().args + " --json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find(GetParam().message_contains), std::string::npos) << r.err;
+}
+
+// A bad field in a patient file: exit 2, and the message names the file and the JSON pointer.
+TEST(Cli, HessBadPatientFileNamesTheField) {
+  const std::string path = ::testing::TempDir() + "bad_patient_" + std::to_string(getpid()) + ".json";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(R"({"schema": "eyesim.patient/1", "id": "bad", "eyes": {"right": {"surgeries": [{"type": "recession", "muscle": "MR", "mm": 40}]}}})", f);
+  std::fclose(f);
+  const CliRun r = run("hess " + path);
+  std::remove(path.c_str());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/eyes/right/surgeries/0/mm"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <random>
 
+#include "eyesim/clinical/validation.hpp"
 #include "eyesim/engine/units.hpp"
 
 namespace eyesim::clinical {
@@ -262,6 +263,23 @@ TEST(Hess, RandomPatientsNeverProduceNaN) {
       }
   }
   std::printf("random patients: %d points, %d flagged as not converged\n", points, flagged);
+}
+
+// The clinical rows of `eyesim validate`: every check passes; a known limitation still disagrees
+// and says why.
+TEST(Hess, ClinicalValidationRows) {
+  const auto rows = run_clinical_validation();
+  ASSERT_GE(rows.size(), 5u);
+  for (const auto& r : rows) {
+    SCOPED_TRACE(r.id);
+    EXPECT_TRUE(std::isfinite(r.ours));
+    if (r.limitation) {
+      EXPECT_FALSE(r.pass);
+      EXPECT_FALSE(r.note.empty());
+    } else {
+      EXPECT_TRUE(r.pass) << r.ours << " vs " << r.reference;
+    }
+  }
 }
 
 }  // namespace

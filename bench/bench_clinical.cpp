@@ -1,0 +1,35 @@
+// Speed of the clinic (issue #5): the full binocular Hess (2 charts × 17 targets) and the
+// nine-point charts, one core, for a normal and a palsied patient; building a patient's eyes.
+#include <benchmark/benchmark.h>
+
+#include "eyesim/clinical/hess.hpp"
+
+namespace {
+
+using namespace eyesim;
+using namespace eyesim::clinical;
+
+void BM_BuildPatientEyes(benchmark::State& state) {
+  const Patient p = load_patient("r-esotropia-plan");
+  for (auto _ : state) benchmark::DoNotOptimize(build_patient_eyes(p, "post-op"));
+}
+BENCHMARK(BM_BuildPatientEyes)->Unit(benchmark::kMicrosecond);
+
+void hess(benchmark::State& state, const char* id, bool full) {
+  const PatientEyes eyes = build_patient_eyes(load_patient(id), "");
+  const auto targets = full ? default_hess_targets() : nine_position_targets();
+  for (auto _ : state) benchmark::DoNotOptimize(compute_hess(eyes, targets));
+  state.counters["points"] = 2.0 * targets.size();
+}
+void BM_HessFull_Normal(benchmark::State& s) { hess(s, "normal", true); }
+void BM_HessFull_VIPalsy(benchmark::State& s) { hess(s, "r-vi-palsy", true); }
+void BM_HessNine_Normal(benchmark::State& s) { hess(s, "normal", false); }
+void BM_HessNine_VIPalsy(benchmark::State& s) { hess(s, "r-vi-palsy", false); }
+BENCHMARK(BM_HessFull_Normal)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HessFull_VIPalsy)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HessNine_Normal)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HessNine_VIPalsy)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
