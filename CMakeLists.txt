@@ -28,6 +28,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 set(EYESIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+include(cmake/EyesimEmbed.cmake)
 add_subdirectory(engine)
 add_subdirectory(clinical)
 add_subdirectory(cli)

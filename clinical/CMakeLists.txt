@@ -1,15 +1,6 @@
 file(GLOB EYESIM_PATIENT_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/patients/*.json)
 set(EMBEDDED_PATIENTS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_patients.cpp)
-# Semicolons would split the list into separate command arguments: pass it "|"-separated.
-string(REPLACE ";" "|" EYESIM_PATIENT_FILES_PIPED "${EYESIM_PATIENT_FILES}")
-add_custom_command(
-  OUTPUT ${EMBEDDED_PATIENTS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_PATIENTS_CPP} "-DFILES=${EYESIM_PATIENT_FILES_PIPED}"
-          -DHEADER=embedded_patients.hpp -DFUNCTION=embedded_patient_files
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
-  DEPENDS ${EYESIM_PATIENT_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "Embedding example patients"
-  VERBATIM)
+eyesim_embed_files(OUT ${EMBEDDED_PATIENTS_CPP} HEADER embedded_patients.hpp FUNCTION embedded_patient_files COMMENT "Embedding example patients" FILES ${EYESIM_PATIENT_FILES})
 
 add_library(eyesim_clinical
   src/patient.cpp

@@ -1,15 +1,6 @@
 file(GLOB EYESIM_MODEL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/models/*.json)
 set(EMBEDDED_MODELS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_models.cpp)
-# Semicolons would split the list into separate command arguments: pass it "|"-separated.
-string(REPLACE ";" "|" EYESIM_MODEL_FILES_PIPED "${EYESIM_MODEL_FILES}")
-add_custom_command(
-  OUTPUT ${EMBEDDED_MODELS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_MODELS_CPP} "-DFILES=${EYESIM_MODEL_FILES_PIPED}"
-          -DHEADER=embedded_models.hpp -DFUNCTION=embedded_model_files
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
-  DEPENDS ${EYESIM_MODEL_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "Embedding model files"
-  VERBATIM)
+eyesim_embed_files(OUT ${EMBEDDED_MODELS_CPP} HEADER embedded_models.hpp FUNCTION embedded_model_files COMMENT "Embedding model files" FILES ${EYESIM_MODEL_FILES})
 
 configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 

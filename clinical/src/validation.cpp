@@ -8,13 +8,7 @@
 namespace eyesim::clinical {
 namespace {
 
-ValidationRow make_row(std::string id, std::string quantity, std::string unit, double ours, double reference,
-                       double tolerance, std::string source, std::string note) {
-  ValidationRow r{std::move(id), std::move(quantity), std::move(unit), ours, reference, tolerance,
-                  std::move(source), std::move(note), false};
-  r.pass = std::isfinite(ours) && std::abs(ours - reference) <= tolerance;
-  return r;
-}
+constexpr auto make_row = make_validation_row;
 
 // Primary-position horizontal deviation [PD] with the left (healthy) eye fixing: the measured
 // "primary deviation" of a right-eye disorder.

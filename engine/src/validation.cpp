@@ -13,13 +13,7 @@
 namespace eyesim {
 namespace {
 
-ValidationRow row(std::string id, std::string quantity, std::string unit, double ours, double reference,
-                  double tolerance, std::string source, std::string note) {
-  ValidationRow r{std::move(id), std::move(quantity), std::move(unit), ours, reference, tolerance,
-                  std::move(source), std::move(note), false};
-  r.pass = std::isfinite(ours) && std::abs(ours - reference) <= tolerance;
-  return r;
-}
+constexpr auto row = make_validation_row;
 
 std::string JsonFmt(double x) {
   char buf[32];
@@ -141,6 +135,14 @@ void add_innervation_rows(const OculomotorModel& model, std::vector<ValidationRo
 }
 
 }  // namespace
+
+ValidationRow make_validation_row(std::string id, std::string quantity, std::string unit, double ours,
+                                  double reference, double tolerance, std::string source, std::string note) {
+  ValidationRow r{std::move(id), std::move(quantity), std::move(unit), ours, reference, tolerance,
+                  std::move(source), std::move(note), false};
+  r.pass = std::isfinite(ours) && std::abs(ours - reference) <= tolerance;
+  return r;
+}
 
 std::vector<ValidationRow> run_engine_validation(const OculomotorModel& model) {
   using units::deg_to_rad;

@@ -27,6 +27,10 @@ struct ValidationRow {
   bool limitation = false;
 };
 
+/// A row whose pass is |ours − reference| <= tolerance (and ours finite).
+ValidationRow make_validation_row(std::string id, std::string quantity, std::string unit, double ours,
+                                  double reference, double tolerance, std::string source, std::string note);
+
 /// Runs the engine's checks on `model` (rows that need data the model lacks are skipped).
 std::vector<ValidationRow> run_engine_validation(const OculomotorModel& model);
 
