@@ -121,9 +121,27 @@ int run_hess(const Argv& argv) {
       if (!p.reachable) jp["fixation_error_deg"] = rad_to_deg(p.fixation_error);
       pts.push_back(jp);
     }
+    // Squint-angle table: the nine inner-field positions, rows el +15/0/−15, columns az −15/0/+15
+    // (patient's view), null where a position was not charted or did not converge.
+    nlohmann::json table = nlohmann::json::array();
+    for (double el : {15.0, 0.0, -15.0}) {
+      nlohmann::json row = nlohmann::json::array();
+      for (double az : {-15.0, 0.0, 15.0}) {
+        nlohmann::json cell = nullptr;
+        for (const auto& p : ch.points)
+          if (p.field == "inner" && p.converged && std::abs(rad_to_deg(p.target.az) - az) < 1e-6 &&
+              std::abs(rad_to_deg(p.target.el) - el) < 1e-6)
+            cell = {{"az", az}, {"el", el}, {"hd", rad_to_deg(p.hd)}, {"vd", rad_to_deg(p.vd)},
+                    {"torsion", rad_to_deg(p.torsion)}, {"hd_pd", units::rad_to_pd(p.hd)},
+                    {"vd_pd", units::rad_to_pd(p.vd)}, {"reachable", p.reachable}};
+        row.push_back(cell);
+      }
+      table.push_back(row);
+    }
     jcharts.push_back({{"fixing", std::string(side_name(ch.fixing))},
                        {"plotted", std::string(side_name(ch.plotted))},
-                       {"points", pts}});
+                       {"points", pts},
+                       {"squint_table", table}});
   }
   const nlohmann::json doc = {{"patient", patient.id},
                               {"model", eyes.base.name},

@@ -251,6 +251,12 @@ TEST(Cli, HessJsonContract) {
       EXPECT_NEAR(p["deviation"]["hd_pd"].get<double>(), 100 * std::tan(hd), 1e-6);
     }
   }
+  // The squint-angle table: 3 × 3, patient's view, centre = primary position.
+  const auto& table = j["charts"][0]["squint_table"];
+  ASSERT_EQ(table.size(), 3u);
+  EXPECT_DOUBLE_EQ(table[1][1]["hd"].get<double>(), j["charts"][0]["points"][4]["deviation"]["hd"].get<double>());
+  EXPECT_DOUBLE_EQ(table[0][2]["az"].get<double>(), 15);
+  EXPECT_DOUBLE_EQ(table[0][2]["el"].get<double>(), 15);
   // Esotropia (HD > 0) in primary position with either eye fixing.
   EXPECT_GT(j["charts"][1]["points"][4]["deviation"]["hd"].get<double>(), 2.0);
   const CliRun one = run("hess r-vi-palsy --fixing left --json");

@@ -223,6 +223,27 @@ TEST(Hess, TranspositionAndFaden) {
   EXPECT_GT(change_adduction, change_primary);
 }
 
+// The other procedures move the chart the documented way: Jensen and plication reduce an
+// esotropia like Hummelsheim and resection; Knapp (MR and LR moved up) raises a right eye with a
+// double-elevator palsy (SR and IO weak).
+TEST(Hess, JensenPlicationKnapp) {
+  const Patient vi = parse_patient_json(
+      R"({"schema":"eyesim.patient/1","id":"vi","eyes":{"right":{"disorders":[{"type":"nerve_palsy","nerve":"VI","severity":0.9}]}}})");
+  const double before = deg(at(hess_of(vi).left_fixing, 0, 0).hd);
+  for (const Surgery& s : {Surgery{"transposition", std::nullopt, 0, "jensen"}, Surgery{"plication", Muscle::LR, 2, ""}}) {
+    Patient p = vi;
+    p.right.surgeries.push_back(s);
+    EXPECT_LT(deg(at(hess_of(p).left_fixing, 0, 0).hd), before) << s.type << " " << s.procedure;
+  }
+  const Patient de = parse_patient_json(R"({"schema":"eyesim.patient/1","id":"de","eyes":{"right":{"disorders":[
+      {"type":"muscle_palsy","muscle":"SR","severity":0.8},{"type":"muscle_palsy","muscle":"IO","severity":0.8}]}}})");
+  Patient knapp = de;
+  knapp.right.surgeries.push_back(Surgery{"transposition", std::nullopt, 0, "knapp"});
+  const double vd_before = deg(at(hess_of(de).left_fixing, 0, 15).vd), vd_after = deg(at(hess_of(knapp).left_fixing, 0, 15).vd);
+  EXPECT_LT(vd_before, -1.0);      // the right eye is low in upgaze (left fixing: VD + = right higher)
+  EXPECT_GT(vd_after, vd_before);  // Knapp raises it
+}
+
 // 1,000 random valid patients (parameters within clinical ranges): no NaN anywhere, and every
 // point that did not converge is flagged as such.
 TEST(Hess, RandomPatientsNeverProduceNaN) {
