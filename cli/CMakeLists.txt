@@ -7,6 +7,7 @@ add_executable(eyesim
   cmd_validate.cpp
   cmd_innervate.cpp
   cmd_metabolic_map.cpp
-  cmd_hess.cpp)
+  cmd_hess.cpp
+  cmd_simulate.cpp)
 target_link_libraries(eyesim PRIVATE eyesim_clinical eyesim_engine nlohmann_json::nlohmann_json)
 target_compile_options(eyesim PRIVATE ${EYESIM_WARNINGS})

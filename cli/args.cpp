@@ -8,7 +8,8 @@ Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& va
            const std::set<std::string>& flags) {
   for (size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
-    if (a.rfind("--", 0) != 0 || a == "--") {
+    const bool registered_short = value_options.count(a) > 0 || flags.count(a) > 0;
+    if ((a.rfind("--", 0) != 0 || a == "--") && !registered_short) {
       positionals_.push_back(a);
       continue;
     }

@@ -14,5 +14,6 @@ int run_validate(const Argv& args);
 int run_innervate(const Argv& args);
 int run_metabolic_map(const Argv& args);
 int run_hess(const Argv& args);
+int run_simulate(const Argv& args);
 
 }  // namespace eyesim::cli

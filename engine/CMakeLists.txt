@@ -6,6 +6,7 @@ configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 
 add_library(eyesim_engine
   src/errors.cpp
+  src/atomic_file.cpp
   src/frames.cpp
   src/curves.cpp
   src/muscle_curves.cpp
@@ -20,6 +21,10 @@ add_library(eyesim_engine
   src/innervation.cpp
   src/innervation_ipopt.cpp
   src/validation.cpp
+  src/plant_torque.cpp
+  src/dynamics.cpp
+  src/excitation.cpp
+  src/simbody_plant.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   ${EMBEDDED_MODELS_CPP})
 target_include_directories(eyesim_engine
@@ -27,5 +32,10 @@ target_include_directories(eyesim_engine
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(eyesim_engine
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT SimTKsimbody)
+# Debian's Simbody 3.7 was compiled without NDEBUG and its State layout depends on it: every source
+# that includes a Simbody header is compiled without NDEBUG in every build type (debian-deps.md §0).
+# Its headers are also not C++20-clean (GCC 12: ambiguous rewritten operator==), so the one Simbody
+# source is compiled as C++17 behind a plain bridge header (src/simbody_plant.hpp).
+set_source_files_properties(src/simbody_plant.cpp PROPERTIES COMPILE_OPTIONS "-std=gnu++17;-UNDEBUG;-Wno-conversion;-Wno-shadow;-Wno-pedantic")
 target_compile_options(eyesim_engine PRIVATE ${EYESIM_WARNINGS})

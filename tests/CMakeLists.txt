@@ -10,7 +10,8 @@ add_executable(engine_unit_tests
   unit/engine/statics_test.cpp
   unit/engine/model_io_test.cpp
   unit/engine/innervation_test.cpp
-  unit/engine/metabolics_test.cpp)
+  unit/engine/metabolics_test.cpp
+  unit/engine/dynamics_test.cpp)
 target_include_directories(engine_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(engine_unit_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(engine_unit_tests PRIVATE eyesim_engine nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -53,6 +54,7 @@ if(EYESIM_CLANGXX)
             -I${PROJECT_SOURCE_DIR}/clinical/include -I${PROJECT_SOURCE_DIR}/engine/include
             -I${PROJECT_SOURCE_DIR}/clinical/src -I/usr/include/eigen3
             ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/patient_fuzz.cpp ${PROJECT_SOURCE_DIR}/clinical/src/patient.cpp
+            ${PROJECT_SOURCE_DIR}/engine/src/atomic_file.cpp
             ${PROJECT_BINARY_DIR}/clinical/embedded_patients.cpp -o ${FUZZ_EXE}
     DEPENDS fuzz/patient_fuzz.cpp ${PROJECT_SOURCE_DIR}/clinical/src/patient.cpp
             ${PROJECT_BINARY_DIR}/clinical/embedded_patients.cpp

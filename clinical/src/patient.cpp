@@ -1,15 +1,11 @@
 #include "eyesim/clinical/patient.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include "embedded_patients.hpp"
+#include "eyesim/engine/atomic_file.hpp"
 #include "eyesim/engine/detail/json_reader.hpp"
 
 namespace eyesim::clinical {
@@ -383,33 +379,7 @@ std::string patient_to_json(const Patient& p) {
   return j.dump(2) + "\n";
 }
 
-void save_patient_file(const std::string& path, const Patient& p) {
-  const std::string text = patient_to_json(p);
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
-  size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw InputError(path, std::string("cannot write: ") + std::strerror(err));
-    }
-    done += static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(path, std::string("cannot write: ") + std::strerror(err));
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(path, std::string("cannot replace: ") + std::strerror(err));
-  }
-}
+void save_patient_file(const std::string& path, const Patient& p) { write_file_atomically(path, patient_to_json(p)); }
 
 std::vector<std::string> builtin_patient_ids() {
   std::vector<std::string> ids;

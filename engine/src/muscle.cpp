@@ -5,7 +5,7 @@
 namespace eyesim {
 
 MuscleTension compute_muscle_tension(const MuscleParameters& m, double path_length, double a,
-                                     double lengthening_speed) {
+                                     double lengthening_speed, bool with_potential) {
   MuscleTension out;
   const double l_opt = m.optimal_fiber_length;
   const double l_min_norm = m.active_force_length.min_norm_active_fiber_length;
@@ -23,7 +23,8 @@ MuscleTension compute_muscle_tension(const MuscleParameters& m, double path_leng
   const double F = m.max_isometric_force;
   // U = F_max·l_opt·(a·∫f_L + ∫f_PE), integrals from the curves' starts. Constant while slack.
   const double ka = m.active_force_scale, kp = m.passive_force_scale;
-  out.potential = F * l_opt *
+  if (with_potential)
+    out.potential = F * l_opt *
                   (ka * a * m.curves.active_force_length.integral(out.norm_fiber_length) +
                    kp * m.curves.passive_force_length.integral(out.norm_fiber_length));
   if (out.buckled) return out;  // a slack tendon transmits nothing

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <sstream>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -318,6 +319,65 @@ TEST(Cli, HessBadPatientFileNamesTheField) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("/eyes/right/surgeries/0/mm"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
+}
+
+// eyesim simulate: the CSV contract, a saccade that lands, the seed's sequences, bad input.
+TEST(Cli, SimulateSaccadeCsv) {
+  const CliRun r = run("simulate --saccade 10,0 --duration 0.3 --rate 100");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string header, line, last;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("time_s,right_h_deg,right_v_deg,right_t_deg,right_speed_dps,right_LR_activation", 0), 0u);
+  EXPECT_NE(header.find("left_IO_tension_g"), std::string::npos);
+  int rows = 0;
+  while (std::getline(in, line)) last = line, ++rows;
+  EXPECT_EQ(rows, 31);
+  // Right eye abducts 10° (h = -10), left eye adducts 10° (h = +10).
+  std::vector<double> v;
+  std::stringstream ls(last);
+  for (std::string cell; std::getline(ls, cell, ',');) v.push_back(std::stod(cell));
+  EXPECT_NEAR(v[1], -10, 0.5);
+  const size_t per_eye = 4 + 12 + 1;
+  EXPECT_NEAR(v[1 + per_eye], 10, 0.5);
+}
+
+TEST(Cli, SimulateFormatsAndFiles) {
+  const std::string path = ::testing::TempDir() + "traj_" + std::to_string(getpid()) + ".sto";
+  const CliRun r = run("simulate --sequence fig8 --eyes right --rate 20 --format sto -o " + path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  char buf[256];
+  std::fgets(buf, sizeof buf, f);
+  std::fgets(buf, sizeof buf, f);
+  EXPECT_EQ(std::string(buf), "version=1\n");
+  std::fclose(f);
+  std::remove(path.c_str());
+  const auto j = nlohmann::json::parse(run("simulate --hold 5,5 --noise 0.01 --seed 3 --duration 0.05 --format json").out);
+  EXPECT_EQ(j["columns"][0], "time_s");
+  EXPECT_EQ(j["rows"].size(), 51u);
+  // Seeded noise is reproducible.
+  EXPECT_EQ(run("simulate --hold 5,5 --noise 0.01 --seed 3 --duration 0.05").out,
+            run("simulate --hold 5,5 --noise 0.01 --seed 3 --duration 0.05").out);
+  EXPECT_EQ(run("simulate --hold 0,0 -o /nonexistent/dir/x.csv --duration 0.01").code, 2);
+}
+
+class SimulateBadInput : public ::testing::TestWithParam<BadArgs> {};
+INSTANTIATE_TEST_SUITE_P(
+    Cases, SimulateBadInput,
+    ::testing::Values(BadArgs{"", "exactly one of"}, BadArgs{"--saccade 10,0 --hold 0,0", "exactly one of"},
+                      BadArgs{"--saccade 90,0", "within"}, BadArgs{"--hold 0,0 --eyes three", "--eyes"},
+                      BadArgs{"--hold 0,0 --format xls", "--format"}, BadArgs{"--sequence fig7", "--sequence"},
+                      BadArgs{"--hold 0,0 --rate 0", "--rate"}, BadArgs{"--hold 0,0 --integrator euler", "--integrator"},
+                      BadArgs{"--steps /nonexistent.json", "--steps"}),
+    [](const auto& info) { return "case" + std::to_string(info.index); });
+
+TEST_P(SimulateBadInput, ExitsTwoAndNamesTheArgument) {
+  const CliRun r = run(std::string("simulate ") + GetParam().args);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find(GetParam().message_contains), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -27,7 +27,8 @@ struct MuscleTension {
 /// T for path length `path_length` [m], activation `a` (dimensionless, not checked here) and
 /// path lengthening speed `lengthening_speed` [m/s] (0 in statics; negative = shortening).
 /// Pure function; thread-safe; no allocation.
+/// `with_potential` = false skips the elastic potential (two extra curve solves; dynamics does not need it).
 MuscleTension compute_muscle_tension(const MuscleParameters& muscle, double path_length,
-                                     double a, double lengthening_speed = 0);
+                                     double a, double lengthening_speed = 0, bool with_potential = true);
 
 }  // namespace eyesim

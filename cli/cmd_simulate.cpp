@@ -1,0 +1,218 @@
+// eyesim simulate: forward dynamics of both eyes under gaze commands, saccades or noise.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "eyesim/engine/atomic_file.hpp"
+#include "eyesim/engine/excitation.hpp"
+#include "eyesim/engine/units.hpp"
+#include "output.hpp"
+
+namespace eyesim::cli {
+namespace {
+
+using units::deg_to_rad;
+using units::rad_to_deg;
+
+constexpr const char* kHelp = R"(Usage: eyesim simulate (--saccade AZ,EL | --steps FILE | --sequence fig8|fig9 | --hold AZ,EL)
+                       [--from AZ,EL] [--eyes both|right|left] [--duration S] [--rate HZ]
+                       [--noise SIGMA] [--noise-cutoff HZ] [--seed N] [--accuracy A]
+                       [--integrator cpodes|rkm|see2] [--model NAME|FILE]
+                       [--format csv|json|sto] [-o FILE]
+
+Forward dynamics (Simbody) of the eyes under yoked gaze commands; each command's excitations
+come from the clinic's innervation law (tonic, Listing torsion) for that gaze. The plant starts
+settled at the first command.
+
+  --saccade AZ,EL   pulse-step saccade from --from (default 0,0) at t = 10 ms; the pulse
+                    width is solved so that the eye lands on the target (docs/model.md)
+  --steps FILE      JSON [{"t": s, "az": deg, "el": deg, "ramp": false}, ...]: steps, or ramps
+                    (smooth pursuit) from the previous keyframe when "ramp" is true
+  --sequence S      the OpenEyeSim paper's sequences: fig8 (steps [0,0], [12,6], [-18,-6],
+                    [24,0], [0,0] every 0.5 s) or fig9 (ramps [0,0], [12,-12], [-18,-6], [24,-6], [0,0])
+  --hold AZ,EL      hold one gaze (with --noise: ocular microtremor)
+  --noise SIGMA     add band-limited Gaussian activation noise of this std (e.g. 0.01)
+  --noise-cutoff F  its low-pass corner (default 80 Hz); --seed N (default 1) makes it repeatable
+  --duration S      simulated time (default 0.5 s; sequences: their length + 0.5 s)
+  --rate HZ         output samples per second (default 1000)
+  --format F        csv (default), json or sto (OpenSim storage, degrees)
+  -o FILE           write there (atomically) instead of stdout
+
+CSV columns: time_s, then per eye <eye>_h_deg, <eye>_v_deg, <eye>_t_deg, <eye>_speed_dps,
+<eye>_<M>_activation, <eye>_<M>_tension_g (M = LR, MR, SR, IR, SO, IO), <eye>_metabolic_W.
+Exit codes: 0 ok; 1 the integrator failed (stderr says at what time); 2 bad input.
+)";
+
+std::vector<GazeKeyframe> read_steps(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("--steps", "cannot open " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
+  if (j.is_discarded() || !j.is_array() || j.empty())
+    throw InputError("--steps", path + " must hold a non-empty JSON array of {\"t\", \"az\", \"el\"}");
+  std::vector<GazeKeyframe> keys;
+  for (size_t i = 0; i < j.size(); ++i) {
+    const auto& x = j[i];
+    const std::string where = "--steps " + path + ": /" + std::to_string(i);
+    if (!x.is_object() || !x.contains("t") || !x.contains("az") || !x.contains("el") || !x["t"].is_number() ||
+        !x["az"].is_number() || !x["el"].is_number())
+      throw InputError(where, "must be {\"t\": s, \"az\": deg, \"el\": deg}");
+    if (std::abs(x["az"].get<double>()) > 40 || std::abs(x["el"].get<double>()) > 40)
+      throw InputError(where, "gaze must be within ±40 degrees");
+    keys.push_back({x["t"].get<double>(), {deg_to_rad(x["az"].get<double>()), deg_to_rad(x["el"].get<double>())},
+                    x.contains("ramp") && x["ramp"].is_boolean() && x["ramp"].get<bool>()});
+  }
+  return keys;
+}
+
+std::vector<GazeKeyframe> seed_sequence(const std::string& name) {
+  // OpenEyeSim paper, 'Response to ramp- and step-function inputs': positions [h; v] deg.
+  const double fig8[5][2] = {{0, 0}, {12, 6}, {-18, -6}, {24, 0}, {0, 0}};
+  const double fig9[5][2] = {{0, 0}, {12, -12}, {-18, -6}, {24, -6}, {0, 0}};
+  if (name != "fig8" && name != "fig9") throw InputError("--sequence", "must be fig8 or fig9");
+  const auto& p = name == "fig8" ? fig8 : fig9;
+  std::vector<GazeKeyframe> keys;
+  for (int i = 0; i < 5; ++i)
+    keys.push_back({0.5 * i, {deg_to_rad(p[i][0]), deg_to_rad(p[i][1])}, name == "fig9" && i > 0});
+  return keys;
+}
+
+GazeDirection gaze_option(const Args& args, const std::string& name, const std::string& fallback) {
+  const auto v = parse_number_list(args.value_or(name, fallback), 2, name);
+  if (std::abs(v[0]) > 40 || std::abs(v[1]) > 40) throw InputError(name, "gaze must be within ±40 degrees");
+  return {deg_to_rad(v[0]), deg_to_rad(v[1])};
+}
+
+double positive_option(const Args& args, const std::string& name, double fallback, double lo, double hi) {
+  if (!args.value(name)) return fallback;
+  const double x = parse_number_list(*args.value(name), 1, name)[0];
+  if (!(x >= lo && x <= hi)) throw InputError(name, "must be in [" + fixed(lo, 6) + ", " + fixed(hi, 0) + "]");
+  return x;
+}
+
+}  // namespace
+
+int run_simulate(const Argv& argv) {
+  const Args args(argv,
+                  {"--saccade", "--steps", "--sequence", "--hold", "--from", "--eyes", "--duration", "--rate", "--noise",
+                   "--noise-cutoff", "--seed", "--accuracy", "--integrator", "--model", "--format", "-o"},
+                  {});
+  if (args.flag("--help")) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
+  const int inputs = !!args.value("--saccade") + !!args.value("--steps") + !!args.value("--sequence") + !!args.value("--hold");
+  if (inputs != 1) throw InputError("--saccade", "give exactly one of --saccade, --steps, --sequence, --hold");
+  const std::string format = args.value_or("--format", "csv");
+  if (format != "csv" && format != "json" && format != "sto") throw InputError("--format", "must be csv, json or sto");
+  SimulationOptions so;
+  const std::string eyes = args.value_or("--eyes", "both");
+  if (eyes != "both" && eyes != "right" && eyes != "left") throw InputError("--eyes", "must be both, right or left");
+  so.simulate_right = eyes != "left";
+  so.simulate_left = eyes != "right";
+  so.accuracy = positive_option(args, "--accuracy", 1e-4, 1e-9, 1e-2);
+  const std::string integ = args.value_or("--integrator", "cpodes");
+  if (integ == "rkm") so.integrator = IntegratorKind::RungeKuttaMerson;
+  else if (integ == "cpodes") so.integrator = IntegratorKind::CPodes;
+  else if (integ == "see2") so.integrator = IntegratorKind::SemiExplicitEuler2;
+  else throw InputError("--integrator", "must be rkm, cpodes or see2");
+  const double rate = positive_option(args, "--rate", 1000, 1, 20000);
+  const OculomotorModel model = load_model_option(args);
+  InnervationOptions law;
+  law.objective = InnervationObjective::Tonic;
+
+  ExcitationFunction u;
+  double duration = 0.5;
+  if (const auto s = args.value("--saccade")) {
+    PulseStep p;
+    p.from = gaze_option(args, "--from", "0,0");
+    p.to = gaze_option(args, "--saccade", *s);
+    std::fprintf(stderr, "simulate: solving the pulse width...\n");
+    p.pulse_width = solve_pulse_width(model.right, p, law);
+    std::fprintf(stderr, "simulate: pulse %.1f ms\n", p.pulse_width * 1e3);
+    u = make_pulse_step(model.right, model.left, p, law);
+  } else {
+    std::vector<GazeKeyframe> keys;
+    if (args.value("--steps")) keys = read_steps(*args.value("--steps"));
+    else if (args.value("--sequence")) keys = seed_sequence(*args.value("--sequence"));
+    else keys = {{0, gaze_option(args, "--hold", *args.value("--hold")), false}};
+    duration = keys.back().time + 0.5;
+    u = make_gaze_sequence(model.right, model.left, keys, law);
+  }
+  duration = positive_option(args, "--duration", duration, 1e-3, 60);
+  if (args.value("--noise")) {
+    const double sigma = positive_option(args, "--noise", 0, 0, 0.2);
+    const double cutoff = positive_option(args, "--noise-cutoff", 80, 0.1, 500);
+    const double seed = positive_option(args, "--seed", 1, 0, 4e9);
+    u = add_activation_noise(u, sigma, cutoff, static_cast<unsigned>(seed), duration);
+  }
+
+  Simulation sim(model.right, model.left, u, so);
+  std::vector<TrajectorySample> traj{sim.sample()};
+  const int n = static_cast<int>(std::floor(duration * rate + 1e-9));
+  for (int i = 1; i <= n; ++i) {
+    if (!sim.advance_to(i / rate)) {
+      std::fprintf(stderr, "eyesim simulate: the integrator failed at t = %.6f s\n", sim.time());
+      return 1;
+    }
+    traj.push_back(sim.sample());
+    if (n >= 5000 && i % (n / 10) == 0) std::fprintf(stderr, "simulate: %d%%\n", 100 * i / n);
+  }
+
+  std::vector<std::pair<Side, const char*>> sides;
+  if (so.simulate_right) sides.push_back({Side::Right, "right"});
+  if (so.simulate_left) sides.push_back({Side::Left, "left"});
+  std::vector<std::string> columns{"time_s"};
+  for (const auto& [side, name] : sides) {
+    for (const char* c : {"h_deg", "v_deg", "t_deg", "speed_dps"}) columns.push_back(std::string(name) + "_" + c);
+    for (Muscle m : kAllMuscles) columns.push_back(std::string(name) + "_" + std::string(muscle_name(m)) + "_activation");
+    for (Muscle m : kAllMuscles) columns.push_back(std::string(name) + "_" + std::string(muscle_name(m)) + "_tension_g");
+    columns.push_back(std::string(name) + "_metabolic_W");
+  }
+  auto values = [&](const TrajectorySample& s) {
+    std::vector<double> v{s.time};
+    for (const auto& [side, name] : sides) {
+      const EyeSample& e = side == Side::Right ? s.right : s.left;
+      v.insert(v.end(), {rad_to_deg(e.pose.h), rad_to_deg(e.pose.v), rad_to_deg(e.pose.t), rad_to_deg(e.w_OE_O.norm())});
+      for (Muscle m : kAllMuscles) v.push_back(e.activation[m]);
+      for (Muscle m : kAllMuscles) v.push_back(units::N_to_gf(e.tension[m]));
+      v.push_back(e.metabolic_rate);
+    }
+    for (double x : v)
+      if (!std::isfinite(x)) throw NonFiniteError("non-finite value in the trajectory at t = " + std::to_string(s.time));
+    return v;
+  };
+  std::string out;
+  char buf[64];
+  if (format == "json") {
+    nlohmann::json j = {{"model", model.name}, {"columns", columns}, {"rows", nlohmann::json::array()}};
+    for (const auto& s : traj) j["rows"].push_back(values(s));
+    out = j.dump() + "\n";
+  } else {
+    const char sep = format == "csv" ? ',' : '\t';
+    if (format == "sto") {
+      out += "eyesim simulate\nversion=1\nnRows=" + std::to_string(traj.size()) + "\nnColumns=" +
+             std::to_string(columns.size()) + "\ninDegrees=yes\nendheader\n";
+      columns[0] = "time";
+    }
+    for (size_t i = 0; i < columns.size(); ++i) out += (i ? std::string(1, sep) : "") + columns[i];
+    out += "\n";
+    for (const auto& s : traj) {
+      const auto v = values(s);
+      for (size_t i = 0; i < v.size(); ++i) {
+        std::snprintf(buf, sizeof buf, "%.9g", v[i]);
+        out += (i ? std::string(1, sep) : "") + buf;
+      }
+      out += "\n";
+    }
+  }
+  if (const auto path = args.value("-o")) write_file_atomically(*path, out);
+  else std::fputs(out.c_str(), stdout);
+  return 0;
+}
+
+}  // namespace eyesim::cli

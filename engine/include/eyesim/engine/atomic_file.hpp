@@ -1,0 +1,9 @@
+#pragma once
+/// Writes of user data are atomic (a temporary file in the same directory, fsync, rename): a
+/// reader sees the old file or the new one, never half of one, and a failed write leaves the
+/// target untouched. Throws InputError(path, reason) on failure.
+#include <string>
+
+namespace eyesim {
+void write_file_atomically(const std::string& path, const std::string& content);
+}  // namespace eyesim

@@ -1,0 +1,104 @@
+#pragma once
+/// Forward dynamics of both eyes (docs/model.md §Dynamics). Each globe is a rigid sphere on a
+/// Simbody Gimbal mobilizer whose three angles are the Fick angles; a Force::Custom applies the six
+/// muscle tensions (force–velocity active) and the orbital-tissue torque (linear + cubic + viscous);
+/// activations follow ȧ = (u − a)/τ(a, u) as continuous states. Simbody stays behind this header.
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eyesim/engine/eye_model.hpp"
+
+namespace eyesim {
+
+/// Excitations u(t) of both eyes' muscles (dimensionless, clamped to [0, 1] when used).
+using ExcitationFunction = std::function<void(double t, MuscleActivations& right, MuscleActivations& left)>;
+
+/// Net torque on one globe and what it is made of, at a pose, angular velocity and activations.
+struct PlantTorque {
+  Vec3 torque_O = Vec3::Zero();        ///< muscles + tissue elastic + tissue viscous [N·m], in O
+  PerMuscle<double> tension{};         ///< [N]
+  PerMuscle<double> lengthening_speed{};  ///< dL/dt [m/s], negative = shortening
+  PerMuscle<double> norm_fiber_length{};
+  PerMuscle<double> active_force{};    ///< F_max·k_a·a·f_L·f_V [N]
+};
+/// Pure function (no Simbody): w_OE_O is the angular velocity [rad/s] in O. `damped` = false
+/// drops the velocity-dependent forces (force–velocity, tissue viscosity): the conservative plant
+/// used for the energy check.
+PlantTorque compute_plant_torque(const EyeModel& eye, const FickAngles& q, const Vec3& w_OE_O,
+                                 const MuscleActivations& a, bool damped = true);
+
+/// Potential energy [J] of the conservative plant (muscle elastic potentials at fixed activations +
+/// tissue), the counterpart of compute_plant_torque(..., damped = false).
+double compute_plant_potential(const EyeModel& eye, const FickAngles& q, const MuscleActivations& a);
+
+/// Activation dynamics (Winters 1995 / OpenSim first-order): ȧ = (u − a)/τ, τ = τ_act·(0.5 + 1.5a)
+/// when u > a, τ_deact/(0.5 + 1.5a) otherwise. u and a are clamped to [0, 1].
+double compute_activation_rate(const EyeModel& eye, double u, double a);
+
+enum class IntegratorKind { RungeKuttaMerson, SemiExplicitEuler2, CPodes };
+std::string_view integrator_name(IntegratorKind k);
+
+struct SimulationOptions {
+  /// CPodes (BDF) at 1e-4 was the best of the three measured against a tight reference:
+  /// 2.5e-4° worst pose error on a 10° saccade at 2.4× the speed of Runge–Kutta–Merson
+  /// (docs/model.md §Dynamics).
+  IntegratorKind integrator = IntegratorKind::CPodes;
+  double accuracy = 1e-4;     ///< integrator relative accuracy
+  double max_step = 2e-3;     ///< [s]
+  bool simulate_right = true, simulate_left = true;
+  bool damped = true;          ///< false: no force–velocity, no tissue viscosity (energy check)
+  bool frozen_activations = false;  ///< true: activations stay at their initial values
+  /// Start here (at rest) instead of at the equilibrium of the initial excitations.
+  std::optional<FickAngles> initial_pose_right, initial_pose_left;
+};
+
+/// One eye at one instant.
+struct EyeSample {
+  FickAngles pose;                 ///< [rad]
+  Vec3 w_OE_O = Vec3::Zero();      ///< [rad/s]
+  MuscleActivations activation{};
+  MuscleActivations excitation{};
+  PerMuscle<double> tension{};     ///< [N]
+  double metabolic_rate = 0;       ///< Umberger, six muscles [W]
+};
+struct TrajectorySample {
+  double time = 0;  ///< [s]
+  EyeSample right, left;
+};
+
+/// A running binocular simulation: create it (the plant starts settled at the equilibrium of the
+/// excitations at t = 0: activations = excitations, velocities 0), then advance and read. Each
+/// eye has its own model, so a patient's eye can move beside a healthy one. Not thread-safe
+/// itself; separate Simulations share nothing.
+class Simulation {
+ public:
+  Simulation(const EyeModel& right, const EyeModel& left, ExcitationFunction excitation,
+             const SimulationOptions& options = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Replaces the excitation input from the current time on.
+  void set_excitation(ExcitationFunction excitation);
+  /// Integrates to time t [s] (> time()). Returns false, with time() the last good time, if the
+  /// integrator failed.
+  bool advance_to(double t);
+  double time() const;
+  TrajectorySample sample() const;
+  int steps_taken() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs from 0 to `duration` [s] and samples at `rate` [Hz] (first sample at t = 0).
+/// `failed_at` (optional) receives the time of an integrator failure (then the trajectory ends there).
+std::vector<TrajectorySample> simulate(const EyeModel& right, const EyeModel& left, const ExcitationFunction& u,
+                                       double duration, double rate, const SimulationOptions& options = {},
+                                       double* failed_at = nullptr);
+
+}  // namespace eyesim

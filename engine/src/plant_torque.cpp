@@ -1,0 +1,52 @@
+#include <algorithm>
+#include <Eigen/LU>
+
+#include "eyesim/engine/dynamics.hpp"
+#include "eyesim/engine/muscle.hpp"
+#include "eyesim/engine/muscle_path.hpp"
+#include "eyesim/engine/orbital_tissue.hpp"
+#include "eyesim/engine/statics.hpp"
+
+namespace eyesim {
+
+PlantTorque compute_plant_torque(const EyeModel& eye, const FickAngles& q, const Vec3& w, const MuscleActivations& a,
+                                 bool damped) {
+  PlantTorque out;
+  OrientationJet jet;
+  compute_orientation_jet(eye.side, q, false, jet);
+  const Vec3 qdot = compute_angular_velocity_jacobian(eye.side, q).inverse() * w;
+  const OrbitalTissueLoad tissue = compute_orbital_tissue(eye, q, jet.R);
+  out.torque_O = tissue.torque_O + (damped ? compute_tissue_damping_torque(eye.tissue, w) : Vec3::Zero());
+  for (Muscle m : kAllMuscles) {
+    MusclePath path;
+    compute_muscle_path(eye.muscles[m], eye.globe_radius, jet, false, path);
+    const double speed = path.dlength_dq.dot(qdot);
+    const double act = std::clamp(a[m], 0.0, 1.0);
+    const MuscleTension t = compute_muscle_tension(eye.muscles[m], path.length, act, damped ? speed : 0.0, false);
+    out.tension[m] = t.tension;
+    out.lengthening_speed[m] = speed;
+    out.norm_fiber_length[m] = t.norm_fiber_length;
+    out.active_force[m] = eye.muscles[m].max_isometric_force * eye.muscles[m].active_force_scale * act *
+                          t.active_force_length * t.force_velocity;
+    out.torque_O += t.tension * path.moment_arm_O;
+  }
+  return out;
+}
+
+double compute_plant_potential(const EyeModel& eye, const FickAngles& q, const MuscleActivations& a) {
+  StaticsEvaluation ev;
+  MuscleActivations clamped;
+  for (Muscle m : kAllMuscles) clamped[m] = std::clamp(a[m], 0.0, 1.0);
+  evaluate_statics(eye, clamped, q, false, ev);
+  return ev.potential;
+}
+
+double compute_activation_rate(const EyeModel& eye, double u, double a) {
+  u = std::clamp(u, 0.0, 1.0);
+  a = std::clamp(a, 0.0, 1.0);
+  const double tau = u > a ? eye.activation_time_constant * (0.5 + 1.5 * a)
+                           : eye.deactivation_time_constant / (0.5 + 1.5 * a);
+  return (u - a) / tau;
+}
+
+}  // namespace eyesim
