@@ -1,0 +1,60 @@
+// Speed of the dynamics (issue #4 goals: a 250 ms binocular saccade >= 100x faster than real
+// time, i.e. <= 2.5 ms; one second of binocular microtremor at 1 kHz output <= 20 ms), per
+// integrator. docs/benchmarks.md has the figures and why the goals are not met yet.
+#include <benchmark/benchmark.h>
+
+#include "eyesim/engine/excitation.hpp"
+#include "eyesim/engine/model_io.hpp"
+#include "eyesim/engine/units.hpp"
+
+namespace {
+
+using namespace eyesim;
+
+const OculomotorModel& model() {
+  static const OculomotorModel m = load_builtin_model(default_model_name());
+  return m;
+}
+
+InnervationOptions law() {
+  InnervationOptions o;
+  o.objective = InnervationObjective::Tonic;
+  return o;
+}
+
+void BM_BinocularSaccade250ms(benchmark::State& state) {
+  PulseStep p;
+  p.to = GazeDirection{units::deg_to_rad(10), 0};
+  p.pulse_width = 0.0766;  // solved for 10° with this model (solve_pulse_width)
+  const ExcitationFunction u = make_pulse_step(model().right, model().left, p, law());
+  SimulationOptions o;
+  o.integrator = static_cast<IntegratorKind>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(simulate(model().right, model().left, u, 0.25, 1000, o));
+}
+BENCHMARK(BM_BinocularSaccade250ms)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_BinocularMicrotremor1s(benchmark::State& state) {
+  const ExcitationFunction hold = make_gaze_sequence(model().right, model().left, {{0, {0, 0}, false}}, law());
+  const ExcitationFunction u = add_activation_noise(hold, 0.01, 80, 1, 1.0);
+  SimulationOptions o;
+  for (auto _ : state) benchmark::DoNotOptimize(simulate(model().right, model().left, u, 1.0, 1000, o));
+}
+BENCHMARK(BM_BinocularMicrotremor1s)->Unit(benchmark::kMillisecond);
+
+void BM_PlantTorque(benchmark::State& state) {
+  const MuscleActivations a = innervate_gaze(model().right, {0.2, 0.1}, TorsionRule::Listing, law()).activations;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(compute_plant_torque(model().right, FickAngles{-0.2, 0.1, 0}, Vec3(1, 0.5, 0.1), a));
+}
+BENCHMARK(BM_PlantTorque);
+
+void BM_SolvePulseWidth(benchmark::State& state) {
+  PulseStep p;
+  p.to = GazeDirection{units::deg_to_rad(10), 0};
+  for (auto _ : state) benchmark::DoNotOptimize(solve_pulse_width(model().right, p, law()));
+}
+BENCHMARK(BM_SolvePulseWidth)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();
