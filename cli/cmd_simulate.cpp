@@ -16,7 +16,8 @@ namespace {
 using units::deg_to_rad;
 using units::rad_to_deg;
 
-constexpr const char* kHelp = R"(Usage: eyesim simulate (--saccade AZ,EL | --steps FILE | --sequence fig8|fig9 | --hold AZ,EL)
+constexpr const char* kHelp = R"(Usage: eyesim simulate (--saccade AZ,EL | --steps FILE | --sequence fig8|fig9 | --hold AZ,EL |
+                        --firing-rate FILE)
                        [--from AZ,EL] [--eyes both|right|left] [--duration S] [--rate HZ]
                        [--noise SIGMA] [--noise-cutoff HZ] [--seed N] [--accuracy A]
                        [--integrator cpodes|rkm|see2] [--model NAME|FILE]
@@ -33,6 +34,10 @@ settled at the first command.
   --sequence S      the OpenEyeSim paper's sequences: fig8 (steps [0,0], [12,6], [-18,-6],
                     [24,0], [0,0] every 0.5 s) or fig9 (ramps [0,0], [12,-12], [-18,-6], [24,-6], [0,0])
   --hold AZ,EL      hold one gaze (with --noise: ocular microtremor)
+  --firing-rate F   the seed's protocol: CSV "time_s,rate_hz" of the right LR's motoneuron, turned
+                    into activation by eq. 7, (rate - 200 Hz)/400 Hz; every other muscle at 0.05
+                    (data/firing-rates/lr-13deg.csv and lr-22deg.csv ship with eyesim)
+  --distance M      fixation distance [m] for --hold/--steps targets (default: infinity)
   --noise SIGMA     add band-limited Gaussian activation noise of this std (e.g. 0.01)
   --noise-cutoff F  its low-pass corner (default 80 Hz); --seed N (default 1) makes it repeatable
   --duration S      simulated time (default 0.5 s; sequences: their length + 0.5 s)
@@ -97,7 +102,7 @@ double positive_option(const Args& args, const std::string& name, double fallbac
 
 int run_simulate(const Argv& argv) {
   const Args args(argv,
-                  {"--saccade", "--steps", "--sequence", "--hold", "--from", "--eyes", "--duration", "--rate", "--noise",
+                  {"--saccade", "--steps", "--sequence", "--hold", "--firing-rate", "--distance", "--from", "--eyes", "--duration", "--rate", "--noise",
                    "--noise-cutoff", "--seed", "--accuracy", "--integrator", "--model", "--format", "-o"},
                   {});
   if (args.flag("--help")) {
@@ -105,8 +110,10 @@ int run_simulate(const Argv& argv) {
     return 0;
   }
   if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
-  const int inputs = !!args.value("--saccade") + !!args.value("--steps") + !!args.value("--sequence") + !!args.value("--hold");
-  if (inputs != 1) throw InputError("--saccade", "give exactly one of --saccade, --steps, --sequence, --hold");
+  const int inputs = !!args.value("--saccade") + !!args.value("--steps") + !!args.value("--sequence") +
+                     !!args.value("--hold") + !!args.value("--firing-rate");
+  if (inputs != 1)
+    throw InputError("--saccade", "give exactly one of --saccade, --steps, --sequence, --hold, --firing-rate");
   const std::string format = args.value_or("--format", "csv");
   if (format != "csv" && format != "json" && format != "sto") throw InputError("--format", "must be csv, json or sto");
   SimulationOptions so;
@@ -135,13 +142,20 @@ int run_simulate(const Argv& argv) {
     p.pulse_width = solve_pulse_width(model.right, p, law);
     std::fprintf(stderr, "simulate: pulse %.1f ms\n", p.pulse_width * 1e3);
     u = make_pulse_step(model.right, model.left, p, law);
+  } else if (const auto f = args.value("--firing-rate")) {
+    const FiringRateProfile profile = load_firing_rate_csv(*f);
+    u = make_firing_rate_input(profile);
+    duration = profile.time.back();
   } else {
     std::vector<GazeKeyframe> keys;
     if (args.value("--steps")) keys = read_steps(*args.value("--steps"));
     else if (args.value("--sequence")) keys = seed_sequence(*args.value("--sequence"));
     else keys = {{0, gaze_option(args, "--hold", *args.value("--hold")), false}};
+    const double distance = positive_option(args, "--distance", 0, 0, 100);
+    if (args.value("--distance") && distance < 0.1) throw InputError("--distance", "must be at least 0.1 m");
+    for (auto& k : keys) k.distance = distance;
     duration = keys.back().time + 0.5;
-    u = make_gaze_sequence(model.right, model.left, keys, law);
+    u = make_gaze_sequence(model.right, model.left, keys, law, 0.005, model.interpupillary_distance);
   }
   duration = positive_option(args, "--duration", duration, 1e-3, 60);
   if (args.value("--noise")) {

@@ -21,8 +21,10 @@ gtest_discover_tests(engine_unit_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_T
 add_executable(validation_tests
   validation/engine_validation_test.cpp
   validation/upat_geometry_test.cpp
-  validation/innervation_validation_test.cpp)
+  validation/innervation_validation_test.cpp
+  validation/dynamics_validation_test.cpp)
 target_include_directories(validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(validation_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(validation_tests PRIVATE eyesim_engine GTest::gtest_main)
 gtest_discover_tests(validation_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 

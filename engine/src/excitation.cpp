@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <array>
+#include <cstdio>
+#include <fstream>
 #include <memory>
 #include <random>
 
@@ -17,10 +19,11 @@ struct Commands {
 
 InnervationOptions clinic_law(const InnervationOptions& law) { return law; }
 
-Commands commands_for(const EyeModel& right, const EyeModel& left, const GazeDirection& g, const InnervationOptions& law) {
+Commands commands_for(const EyeModel& right, const EyeModel& left, const GazeDirection& g, const InnervationOptions& law,
+                      double distance = 0, double ipd = 0.062) {
   Commands c;
-  const InnervationResult r = innervate_gaze(right, g, TorsionRule::Listing, law);
-  const InnervationResult l = innervate_gaze(left, g, TorsionRule::Listing, law);
+  const InnervationResult r = innervate_gaze(right, eye_gaze_towards(Side::Right, g, distance, ipd), TorsionRule::Listing, law);
+  const InnervationResult l = innervate_gaze(left, eye_gaze_towards(Side::Left, g, distance, ipd), TorsionRule::Listing, law);
   if (r.status == InnervationStatus::SolverFailed || l.status == InnervationStatus::SolverFailed)
     throw InputError("gaze", "no innervation found for (" + std::to_string(units::rad_to_deg(g.az)) + ", " +
                                  std::to_string(units::rad_to_deg(g.el)) + ") deg");
@@ -37,8 +40,58 @@ MuscleActivations lerp(const MuscleActivations& a, const MuscleActivations& b, d
 
 }  // namespace
 
+GazeDirection eye_gaze_towards(Side side, const GazeDirection& gaze, double distance, double ipd) {
+  if (!(distance > 0)) return gaze;
+  const Vec3 target = distance * compute_gaze_vector(gaze);
+  const Vec3 eye(side == Side::Right ? 0.5 * ipd : -0.5 * ipd, 0, 0);
+  const Vec3 d = (target - eye).normalized();
+  return {std::atan2(d.x(), d.y()), std::asin(std::clamp(d.z(), -1.0, 1.0))};
+}
+
+FiringRateProfile load_firing_rate_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open firing-rate file");
+  FiringRateProfile p;
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("time_s,rate_hz", 0) != 0) throw InputError(path + ":1", "header must be time_s,rate_hz");
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    double t, r;
+    if (std::sscanf(line.c_str(), "%lf,%lf", &t, &r) != 2 || !std::isfinite(t) || !std::isfinite(r))
+      throw InputError(path + ":" + std::to_string(n), "expected two numbers");
+    if (!p.time.empty() && !(t > p.time.back()))
+      throw InputError(path + ":" + std::to_string(n), "times must increase");
+    p.time.push_back(t);
+    p.rate_hz.push_back(r);
+  }
+  if (p.time.size() < 2) throw InputError(path, "needs at least two samples");
+  return p;
+}
+
+ExcitationFunction make_firing_rate_input(const FiringRateProfile& profile, double other) {
+  auto prof = std::make_shared<FiringRateProfile>(profile);
+  return [prof, other](double t, MuscleActivations& r, MuscleActivations& l) {
+    const auto& T = prof->time;
+    double rate;
+    if (t <= T.front()) rate = prof->rate_hz.front();
+    else if (t >= T.back()) rate = prof->rate_hz.back();
+    else {
+      const size_t i = static_cast<size_t>(std::upper_bound(T.begin(), T.end(), t) - T.begin()) - 1;
+      const double f = (t - T[i]) / (T[i + 1] - T[i]);
+      rate = prof->rate_hz[i] + f * (prof->rate_hz[i + 1] - prof->rate_hz[i]);
+    }
+    const double a = std::clamp((rate - 200.0) / 400.0, 0.0, 1.0);  // seed eq. 7
+    for (Muscle m : kAllMuscles) r[m] = l[m] = other;
+    r[Muscle::LR] = a;  // a temporal (abducting) saccade of the right eye…
+    l[Muscle::MR] = a;  // …and its yoked partner in the left eye
+  };
+}
+
 ExcitationFunction make_gaze_sequence(const EyeModel& right, const EyeModel& left, const std::vector<GazeKeyframe>& keys,
-                                      const InnervationOptions& law, double ramp_step) {
+                                      const InnervationOptions& law, double ramp_step, double ipd) {
   if (keys.empty()) throw InputError("steps", "needs at least one gaze keyframe");
   for (size_t i = 1; i < keys.size(); ++i)
     if (!(keys[i].time > keys[i - 1].time))
@@ -49,7 +102,7 @@ ExcitationFunction make_gaze_sequence(const EyeModel& right, const EyeModel& lef
     Commands c;
   };
   auto knots = std::make_shared<std::vector<Knot>>();
-  Commands prev = commands_for(right, left, keys[0].gaze, clinic_law(law));
+  Commands prev = commands_for(right, left, keys[0].gaze, clinic_law(law), keys[0].distance, ipd);
   knots->push_back({keys[0].time, prev});
   for (size_t i = 1; i < keys.size(); ++i) {
     const GazeKeyframe& a = keys[i - 1];
@@ -59,12 +112,13 @@ ExcitationFunction make_gaze_sequence(const EyeModel& right, const EyeModel& lef
       for (int k = 1; k <= n; ++k) {
         const double s = static_cast<double>(k) / n;
         const GazeDirection g{a.gaze.az + s * (b.gaze.az - a.gaze.az), a.gaze.el + s * (b.gaze.el - a.gaze.el)};
-        knots->push_back({a.time + s * (b.time - a.time), commands_for(right, left, g, law)});
+        const double dist = a.distance + s * (b.distance - a.distance);
+        knots->push_back({a.time + s * (b.time - a.time), commands_for(right, left, g, law, dist, ipd)});
       }
       prev = knots->back().c;
     } else {
       knots->push_back({b.time, prev});  // hold until the step
-      prev = commands_for(right, left, b.gaze, law);
+      prev = commands_for(right, left, b.gaze, law, b.distance, ipd);
       knots->push_back({b.time, prev});
     }
   }

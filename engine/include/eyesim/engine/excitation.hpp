@@ -3,6 +3,7 @@
 /// (steps and ramps, each target's excitations from the clinic's innervation law with Listing
 /// torsion) and pulse–step saccades. Both eyes get yoked commands (version): each eye's own
 /// innervation for the same head-frame gaze direction.
+#include <string>
 #include <vector>
 
 #include "eyesim/engine/dynamics.hpp"
@@ -17,13 +18,33 @@ struct GazeKeyframe {
   double time = 0;
   GazeDirection gaze;
   bool ramp = false;
+  /// Distance of the fixation target [m] along `gaze` from the head origin (midway between the
+  /// eyes); 0 = at infinity (version). A near target makes the eyes converge: each eye looks at the
+  /// target point from its own centre.
+  double distance = 0;
 };
 
 /// Precomputed excitation schedule of both eyes for a keyframe sequence (sorted by time; the first
 /// keyframe holds before its time). Ramps are sampled every `ramp_step` [s] and interpolated.
 /// Throws InputError if the times are not increasing or a target is unreachable for an eye.
 ExcitationFunction make_gaze_sequence(const EyeModel& right, const EyeModel& left, const std::vector<GazeKeyframe>& keys,
-                                      const InnervationOptions& law = {}, double ramp_step = 0.005);
+                                      const InnervationOptions& law = {}, double ramp_step = 0.005,
+                                      double interpupillary_distance = 0.062);
+
+/// Gaze direction of eye `side` (centre at ±IPD/2 on the head's x axis) towards the point at
+/// `distance` [m] along head-frame direction `gaze` (0 = infinity: the direction itself).
+GazeDirection eye_gaze_towards(Side side, const GazeDirection& gaze, double distance, double interpupillary_distance);
+
+/// Motoneuron firing rate [Hz] over time, converted to activation with the seed's eq. 7:
+/// a = (rate − 200 Hz)/400 Hz, clamped to [0, 1].
+struct FiringRateProfile {
+  std::vector<double> time, rate_hz;
+};
+/// Reads a CSV with header "time_s,rate_hz". Throws InputError naming the file and line.
+FiringRateProfile load_firing_rate_csv(const std::string& path);
+/// The seed's protocol: the right LR (and, yoked, the left MR) follows the profile by eq. 7; every
+/// other muscle is held at `other` (the seed: 0.05).
+ExcitationFunction make_firing_rate_input(const FiringRateProfile& profile, double other = 0.05);
 
 /// A pulse–step saccade from gaze `from` to `to` starting at `onset` [s]: during the pulse every
 /// muscle gets the excitation of the step pushed `pulse_gain` times as far beyond the target as

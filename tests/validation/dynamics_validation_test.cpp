@@ -1,0 +1,74 @@
+// Dynamics against physiology (issue #4): the seed's firing-rate saccades keep the vertical and
+// torsional components still; near fixation converges each eye by atan(IPD/2 / d); the plant's
+// dominant time constant is Robinson's 0.2 s (the calibration of the tissue viscosity).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "eyesim/engine/excitation.hpp"
+#include "eyesim/engine/model_io.hpp"
+#include "eyesim/engine/units.hpp"
+
+namespace eyesim {
+namespace {
+
+using units::deg_to_rad;
+using units::rad_to_deg;
+
+const OculomotorModel& model() {
+  static const OculomotorModel m = load_builtin_model(default_model_name());
+  return m;
+}
+
+// The seed drove 13° and 22° temporal saccades of the right LR from firing rates (eq. 7), other
+// muscles at 0.05, and checked that the vertical and torsional rotations stay put while the
+// horizontal one follows the command.
+TEST(DynamicsValidation, FiringRateSaccadesAreHorizontal) {
+  for (const char* file : {"lr-13deg.csv", "lr-22deg.csv"}) {
+    const FiringRateProfile p = load_firing_rate_csv(std::string(EYESIM_SOURCE_DIR "/data/firing-rates/") + file);
+    SimulationOptions o;
+    o.simulate_left = false;
+    const auto traj = simulate(model().right, model().left, make_firing_rate_input(p), p.time.back(), 1000, o);
+    const FickAngles start = traj.front().right.pose, end = traj.back().right.pose;
+    EXPECT_LT(end.h, start.h - deg_to_rad(5)) << file;  // abducts (temporal)
+    for (const auto& s : traj) {
+      EXPECT_LT(std::abs(rad_to_deg(s.right.pose.v - start.v)), 0.5) << file << " t=" << s.time;
+      EXPECT_LT(std::abs(rad_to_deg(s.right.pose.t - start.t)), 0.5) << file << " t=" << s.time;
+    }
+    std::printf("%s: h %.2f -> %.2f deg (v %.2f, t %.2f)\n", file, rad_to_deg(start.h), rad_to_deg(end.h),
+                rad_to_deg(end.v), rad_to_deg(end.t));
+  }
+}
+
+// Vergence: fixating a near target straight ahead, each eye adducts by atan(IPD/2 / d).
+TEST(DynamicsValidation, NearFixationConverges) {
+  InnervationOptions law;
+  law.objective = InnervationObjective::Tonic;
+  const double d = 0.3;
+  const ExcitationFunction u =
+      make_gaze_sequence(model().right, model().left, {{0, {0, 0}, false, d}}, law, 0.005, model().interpupillary_distance);
+  const auto traj = simulate(model().right, model().left, u, 0.05, 100);
+  const double expected = rad_to_deg(std::atan(0.5 * model().interpupillary_distance / d));
+  EXPECT_NEAR(rad_to_deg(traj.back().right.pose.h), expected, 0.05);
+  EXPECT_NEAR(rad_to_deg(traj.back().left.pose.h), expected, 0.05);
+}
+
+// The whole plant's dominant time constant — 63 % of the return after a step of innervation from
+// 20° to primary — is 0.2 s (Robinson 1964), the value the tissue viscosity was chosen for.
+TEST(DynamicsValidation, PlantTimeConstant) {
+  InnervationOptions law;
+  law.objective = InnervationObjective::Tonic;
+  const ExcitationFunction u = make_gaze_sequence(model().right, model().left,
+                                                  {{0, {deg_to_rad(20), 0}, false}, {0.005, {0, 0}, false}}, law);
+  SimulationOptions o;
+  o.simulate_left = false;
+  const auto traj = simulate(model().right, model().left, u, 1.5, 2000, o);
+  const double h0 = traj.front().right.pose.h, h1 = traj.back().right.pose.h;
+  double t63 = -1;
+  for (const auto& s : traj)
+    if (t63 < 0 && (s.right.pose.h - h0) > 0.632 * (h1 - h0)) t63 = s.time - 0.005;
+  EXPECT_NEAR(t63, 0.2, 0.02);
+}
+
+}  // namespace
+}  // namespace eyesim
