@@ -68,3 +68,6 @@ if(EYESIM_CLANGXX)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_bounded.sh ${FUZZ_EXE} ${PROJECT_SOURCE_DIR}/patients 20)
   set_tests_properties(fuzz.patient_loader_bounded PROPERTIES TIMEOUT 120)
 endif()
+
+# Architecture: layer and Simbody containment checks (scripts/check-layers).
+add_test(NAME architecture.layers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers)

@@ -8,6 +8,7 @@
 #include "eyesim/engine/excitation.hpp"
 #include "eyesim/engine/model_io.hpp"
 #include "eyesim/engine/units.hpp"
+#include "test_support.hpp"
 
 namespace eyesim {
 namespace {
@@ -15,10 +16,7 @@ namespace {
 using units::deg_to_rad;
 using units::rad_to_deg;
 
-const OculomotorModel& model() {
-  static const OculomotorModel m = load_builtin_model(default_model_name());
-  return m;
-}
+const OculomotorModel& model() { return test::default_model(); }
 
 // The seed drove 13° and 22° temporal saccades of the right LR from firing rates (eq. 7), other
 // muscles at 0.05, and checked that the vertical and torsional rotations stay put while the

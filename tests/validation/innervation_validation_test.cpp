@@ -9,6 +9,7 @@
 #include "eyesim/engine/model_io.hpp"
 #include "eyesim/engine/statics.hpp"
 #include "eyesim/engine/units.hpp"
+#include "test_support.hpp"
 
 namespace eyesim {
 namespace {
@@ -16,10 +17,7 @@ namespace {
 using units::deg_to_rad;
 using units::rad_to_deg;
 
-const OculomotorModel& model() {
-  static const OculomotorModel m = load_builtin_model(default_model_name());
-  return m;
-}
+const OculomotorModel& model() { return test::default_model(); }
 
 // Solving, then applying the activations with solve_equilibrium from primary position, lands
 // within 0.01° of the target over a 5° grid of the ±30° field, both eyes. Targets out of reach
