@@ -17,8 +17,6 @@ struct Commands {
   MuscleActivations right, left;
 };
 
-InnervationOptions clinic_law(const InnervationOptions& law) { return law; }
-
 Commands commands_for(const EyeModel& right, const EyeModel& left, const GazeDirection& g, const InnervationOptions& law,
                       double distance = 0, double ipd = 0.062) {
   Commands c;
@@ -102,7 +100,7 @@ ExcitationFunction make_gaze_sequence(const EyeModel& right, const EyeModel& lef
     Commands c;
   };
   auto knots = std::make_shared<std::vector<Knot>>();
-  Commands prev = commands_for(right, left, keys[0].gaze, clinic_law(law), keys[0].distance, ipd);
+  Commands prev = commands_for(right, left, keys[0].gaze, law, keys[0].distance, ipd);
   knots->push_back({keys[0].time, prev});
   for (size_t i = 1; i < keys.size(); ++i) {
     const GazeKeyframe& a = keys[i - 1];

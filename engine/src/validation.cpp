@@ -16,7 +16,7 @@ namespace {
 
 constexpr auto row = make_validation_row;
 
-std::string JsonFmt(double x) {
+std::string fmt_mm2(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", x);
   return buf;
@@ -241,8 +241,8 @@ std::vector<ValidationRow> run_engine_validation(const OculomotorModel& model) {
                           "~1 mm resolution of the whole-millimetre coordinates");
     if (published < straight - 1e-3 * 0.5) {
       r.informational = true;
-      r.note = "the published length is " + JsonFmt(units::m_to_mm(straight - published)) +
-               " mm below the straight-line lower bound " + JsonFmt(units::m_to_mm(straight)) +
+      r.note = "the published length is " + fmt_mm2(units::m_to_mm(straight - published)) +
+               " mm below the straight-line lower bound " + fmt_mm2(units::m_to_mm(straight)) +
                " mm through the published origin, pulley and insertion: no path through those points "
                "has it (docs/validation.md)";
     } else if (m == Muscle::IO) {
@@ -250,7 +250,7 @@ std::vector<ValidationRow> run_engine_validation(const OculomotorModel& model) {
       // line and the full geodesic, so it fits only a partial wrap, which the paper's (unpublished)
       // OpenSim wrap object must have produced. Reported, not checked; nothing is tuned to it.
       r.informational = true;
-      r.note = "the published length lies between the straight line (" + JsonFmt(units::m_to_mm(straight)) +
+      r.note = "the published length lies between the straight line (" + fmt_mm2(units::m_to_mm(straight)) +
                " mm) and the full geodesic over the globe: the paper's OpenSim wrap object (not "
                "published) wrapped the IO less; docs/validation.md";
     }
