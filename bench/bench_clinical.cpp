@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "eyesim/clinical/hess.hpp"
+#include "eyesim/reports/hess_chart.hpp"
 
 namespace {
 
@@ -29,6 +30,14 @@ BENCHMARK(BM_HessFull_Normal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HessFull_VIPalsy)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HessNine_Normal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HessNine_VIPalsy)->Unit(benchmark::kMillisecond);
+
+// Drawing a computed two-chart Hess (issue #6 goal: SVG <= 5 ms).
+void BM_HessChartRender(benchmark::State& state) {
+  const auto charts = compute_hess(build_patient_eyes(load_patient("r-vi-palsy"), ""), default_hess_targets());
+  const auto format = static_cast<reports::ImageFormat>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(reports::render_hess_charts(charts, {}, format));
+}
+BENCHMARK(BM_HessChartRender)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

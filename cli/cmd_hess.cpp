@@ -6,6 +6,8 @@
 
 #include "commands.hpp"
 #include "eyesim/clinical/hess.hpp"
+#include "eyesim/engine/atomic_file.hpp"
+#include "eyesim/reports/hess_chart.hpp"
 #include "eyesim/engine/units.hpp"
 #include "output.hpp"
 
@@ -29,6 +31,7 @@ eyes; the plotted point is where the other eye settles.
                    default inner (9 at 15 deg) and outer (8 at 30 deg) fields
   --units U        deviations in deg (default) or pd (prism dioptres, 100·tan per component)
   --json           the JSON of docs/cli.md
+  --format F -o FILE  draw the charts instead: svg, png or pdf (written atomically)
 
 Signs (SEE++): HD + = eso (towards the nose); VD + = left eye lower with the right eye fixing,
 right eye higher with the left eye fixing; torsion + = incyclo. Tables are in the patient's
@@ -63,7 +66,7 @@ double in_units(double rad, bool pd) { return pd ? units::rad_to_pd(rad) : rad_t
 }  // namespace
 
 int run_hess(const Argv& argv) {
-  const Args args(argv, {"--scenario", "--fixing", "--targets", "--units"}, {"--json", "--list"});
+  const Args args(argv, {"--scenario", "--fixing", "--targets", "--units", "--format", "-o"}, {"--json", "--list"});
   if (args.flag("--help")) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -81,6 +84,15 @@ int run_hess(const Argv& argv) {
   if (fix == "right" || fix == "both") fixing.push_back(Side::Right);
   if (fix == "left" || fix == "both") fixing.push_back(Side::Left);
   if (fixing.empty()) throw InputError("--fixing", "must be right, left or both");
+  std::optional<reports::ImageFormat> image;
+  if (const auto f = args.value("--format")) {
+    image = reports::image_format_from_name(*f);
+    if (!image) throw InputError("--format", "must be svg, png or pdf");
+    if (!args.value("-o")) throw InputError("-o", "is required with --format");
+    if (args.flag("--json")) throw InputError("--format", "cannot be combined with --json");
+  } else if (args.value("-o")) {
+    throw InputError("-o", "needs --format svg|png|pdf");
+  }
   const std::vector<clinical::HessTarget> targets =
       args.value("--targets") ? read_targets(*args.value("--targets")) : clinical::default_hess_targets();
 
@@ -149,6 +161,14 @@ int run_hess(const Argv& argv) {
                               {"innervation_law", "tonic (a0 = 0.1), Listing torsion"},
                               {"charts", jcharts}};
   require_finite_json(doc);
+  if (image) {
+    reports::HessChartStyle style;
+    style.title = patient.name.empty() ? patient.id : patient.name;
+    if (eyes.scenario != "pre-op") style.title += " (" + eyes.scenario + ")";
+    style.png_scale = 1.5;
+    write_file_atomically(*args.value("-o"), reports::render_hess_charts(charts, style, *image));
+    return failed == 0 ? 0 : 1;
+  }
   if (args.flag("--json")) {
     std::printf("%s\n", doc.dump(2).c_str());
   } else {

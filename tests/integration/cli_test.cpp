@@ -291,6 +291,28 @@ TEST(Cli, HessCustomTargetsFile) {
   EXPECT_EQ(j["charts"][0]["points"][0]["field"], "mine");
 }
 
+// hess --format draws the charts to a file (atomically); a bad path fails cleanly.
+TEST(Cli, HessChartFiles) {
+  for (const char* fmt : {"svg", "png", "pdf"}) {
+    const std::string path = ::testing::TempDir() + "chart_" + std::to_string(getpid()) + "." + fmt;
+    const CliRun r = run(std::string("hess r-vi-palsy --format ") + fmt + " -o " + path);
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    ASSERT_NE(f, nullptr) << fmt;
+    char head[8] = {};
+    std::fread(head, 1, 5, f);
+    std::fclose(f);
+    std::remove(path.c_str());
+    const std::string h(head);
+    if (std::string(fmt) == "pdf") EXPECT_EQ(h.rfind("%PDF", 0), 0u);
+    if (std::string(fmt) == "svg") EXPECT_EQ(h.rfind("<?xml", 0), 0u);
+    if (std::string(fmt) == "png") EXPECT_EQ(h.substr(1, 3), "PNG");
+  }
+  EXPECT_EQ(run("hess normal --format png -o /nonexistent/dir/c.png").code, 2);
+  EXPECT_EQ(run("hess normal --format gif -o /tmp/x.gif").code, 2);
+  EXPECT_EQ(run("hess normal --format svg").code, 2);
+}
+
 class HessBadInput : public ::testing::TestWithParam<BadArgs> {};
 INSTANTIATE_TEST_SUITE_P(
     Cases, HessBadInput,

@@ -1,0 +1,207 @@
+#include "eyesim/reports/hess_chart.hpp"
+
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "eyesim/engine/units.hpp"
+
+namespace eyesim::reports {
+namespace {
+
+using units::rad_to_deg;
+
+cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+// Panel geometry: two square plotting areas side by side under a title band.
+struct Layout {
+  double margin = 40, title_band = 46, extent_deg = 35;
+  double panel_size, panel_x[2], panel_y;
+};
+
+Layout make_layout(const std::vector<clinical::HessChart>& charts, const HessChartStyle& s) {
+  Layout L;
+  for (const auto& c : charts)
+    for (const auto& p : c.points)
+      for (double v : {rad_to_deg(p.target.az), rad_to_deg(p.target.el), rad_to_deg(p.following_eye.gaze.az),
+                       rad_to_deg(p.following_eye.gaze.el)})
+        if (std::isfinite(v)) L.extent_deg = std::max(L.extent_deg, std::ceil((std::abs(v) + 3) / 5) * 5);
+  L.panel_size = std::min((s.width_pt - 3 * L.margin) / 2, s.height_pt - L.title_band - 2 * L.margin);
+  const double total = 2 * L.panel_size + L.margin;
+  L.panel_x[0] = (s.width_pt - total) / 2;
+  L.panel_x[1] = L.panel_x[0] + L.panel_size + L.margin;
+  L.panel_y = L.title_band + L.margin;
+  return L;
+}
+
+Point2 to_page(const Layout& L, int panel, double az, double el) {
+  const double k = L.panel_size / (2 * L.extent_deg);
+  return {L.panel_x[panel] + (az + L.extent_deg) * k, L.panel_y + (L.extent_deg - el) * k};
+}
+
+// The order in which a field's points are joined: around the ring, starting straight up.
+double ring_angle(const clinical::HessPoint& p) {
+  const double a = std::atan2(rad_to_deg(p.target.az), rad_to_deg(p.target.el));  // 0 = up, clockwise
+  return a < 0 ? a + 2 * units::kPi : a;
+}
+
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, bool bold = false, double align = 0) {
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_move_to(cr, x - align * e.x_advance, y);
+  cairo_show_text(cr, s.c_str());
+}
+
+void draw(cairo_t* cr, const std::vector<clinical::HessChart>& charts, const HessChartStyle& s) {
+  const Layout L = make_layout(charts, s);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  if (!s.title.empty()) {
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    text(cr, s.width_pt / 2, 26, s.title, 16, true, 0.5);
+  }
+  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+  text(cr, s.width_pt / 2, 42, "Hess-Lancaster, patient's view (patient's right on the right); blue: intended, red: plotted eye; "
+       "torsion in deg (+ incyclo)", 9, false, 0.5);
+  for (int panel = 0; panel < 2; ++panel) {
+    // Left panel: the left eye plotted (right eye fixing); right panel: the right eye plotted.
+    const clinical::HessChart* chart = nullptr;
+    for (const auto& c : charts)
+      if ((panel == 0) == (c.plotted == Side::Left)) chart = &c;
+    const double x0 = L.panel_x[panel], y0 = L.panel_y, size = L.panel_size;
+    // Grid every 5°, the inner and outer field squares heavier.
+    for (double g = -L.extent_deg; g <= L.extent_deg + 1e-9; g += 5) {
+      const bool field = std::abs(std::abs(g) - 15) < 1e-9 || std::abs(std::abs(g) - 30) < 1e-9;
+      const bool axis = std::abs(g) < 1e-9;
+      cairo_set_line_width(cr, axis ? 1.0 : (field ? 0.0 : 0.4));
+      cairo_set_source_rgb(cr, axis ? 0.45 : 0.82, axis ? 0.45 : 0.82, axis ? 0.45 : 0.82);
+      if (field && !axis) continue;
+      const Point2 a = to_page(L, panel, g, -L.extent_deg), b = to_page(L, panel, g, L.extent_deg);
+      const Point2 c = to_page(L, panel, -L.extent_deg, g), d = to_page(L, panel, L.extent_deg, g);
+      cairo_move_to(cr, a.x, a.y), cairo_line_to(cr, b.x, b.y);
+      cairo_move_to(cr, c.x, c.y), cairo_line_to(cr, d.x, d.y);
+      cairo_stroke(cr);
+    }
+    cairo_set_source_rgb(cr, 0.25, 0.25, 0.25);
+    for (double f : {15.0, 30.0}) {
+      cairo_set_line_width(cr, 1.2);
+      const Point2 tl = to_page(L, panel, -f, f), br = to_page(L, panel, f, -f);
+      cairo_rectangle(cr, tl.x, tl.y, br.x - tl.x, br.y - tl.y);
+      cairo_stroke(cr);
+    }
+    cairo_set_line_width(cr, 1.0);
+    cairo_rectangle(cr, x0, y0, size, size);
+    cairo_stroke(cr);
+    for (double g : {-30.0, -15.0, 0.0, 15.0, 30.0}) {
+      const Point2 bx = to_page(L, panel, g, -L.extent_deg), ly = to_page(L, panel, -L.extent_deg, g);
+      text(cr, bx.x, bx.y + 12, std::to_string(static_cast<int>(g)), 8, false, 0.5);
+      text(cr, ly.x - 4, ly.y + 3, std::to_string(static_cast<int>(g)), 8, false, 1.0);
+    }
+    text(cr, x0 + size / 2, y0 + size + 26, "azimuth (deg), + patient's right", 9, false, 0.5);
+    cairo_save(cr);
+    cairo_move_to(cr, x0 - 26, y0 + size / 2);
+    cairo_rotate(cr, -units::kPi / 2);
+    text(cr, 0, 0, "elevation (deg)", 9, false, 0.5);
+    cairo_restore(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    text(cr, x0 + size / 2, y0 - 8,
+         panel == 0 ? "Left eye plotted (right eye fixing)" : "Right eye plotted (left eye fixing)", 11, true, 0.5);
+    if (!chart) continue;
+    // Intended (blue) positions.
+    cairo_set_source_rgb(cr, 0.1, 0.3, 0.9);
+    for (const auto& p : chart->points) {
+      const Point2 q = to_page(L, panel, rad_to_deg(p.target.az), rad_to_deg(p.target.el));
+      cairo_arc(cr, q.x, q.y, 3.2, 0, 2 * units::kPi);
+      cairo_fill(cr);
+    }
+    // Plotted (red) positions joined around each field's ring.
+    for (const std::string field : {"inner", "outer", "custom"}) {
+      std::vector<const clinical::HessPoint*> ring;
+      for (const auto& p : chart->points)
+        if (p.field == field && p.converged &&
+            (std::abs(p.target.az) > 1e-9 || std::abs(p.target.el) > 1e-9 || field != "inner"))
+          ring.push_back(&p);
+      std::sort(ring.begin(), ring.end(), [](auto a, auto b) { return ring_angle(*a) < ring_angle(*b); });
+      if (ring.size() >= 3) {
+        cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+        cairo_set_line_width(cr, 1.4);
+        for (size_t i = 0; i <= ring.size(); ++i) {
+          const auto* p = ring[i % ring.size()];
+          const Point2 q = to_page(L, panel, rad_to_deg(p->following_eye.gaze.az), rad_to_deg(p->following_eye.gaze.el));
+          i == 0 ? cairo_move_to(cr, q.x, q.y) : cairo_line_to(cr, q.x, q.y);
+        }
+        cairo_stroke(cr);
+      }
+    }
+    for (const auto& p : chart->points) {
+      if (!p.converged) continue;
+      const Point2 q = to_page(L, panel, rad_to_deg(p.following_eye.gaze.az), rad_to_deg(p.following_eye.gaze.el));
+      cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+      cairo_arc(cr, q.x, q.y, 3.6, 0, 2 * units::kPi);
+      cairo_fill(cr);
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%+.1f%s", rad_to_deg(p.torsion), p.reachable ? "" : "*");
+      cairo_set_source_rgb(cr, 0.55, 0.05, 0.05);
+      text(cr, q.x + 5, q.y - 4, buf, 7);
+    }
+  }
+}
+
+}  // namespace
+
+std::optional<ImageFormat> image_format_from_name(const std::string& name) {
+  if (name == "svg") return ImageFormat::Svg;
+  if (name == "png") return ImageFormat::Png;
+  if (name == "pdf") return ImageFormat::Pdf;
+  return std::nullopt;
+}
+
+Point2 hess_chart_position(const std::vector<clinical::HessChart>& charts, const HessChartStyle& style, int panel,
+                           double az_deg, double el_deg) {
+  return to_page(make_layout(charts, style), panel, az_deg, el_deg);
+}
+
+std::string render_hess_charts(const std::vector<clinical::HessChart>& charts, const HessChartStyle& style,
+                               ImageFormat format) {
+  std::string out;
+  cairo_surface_t* surface = nullptr;
+  switch (format) {
+    case ImageFormat::Svg:
+      surface = cairo_svg_surface_create_for_stream(append_to_string, &out, style.width_pt, style.height_pt);
+      break;
+    case ImageFormat::Pdf:
+      surface = cairo_pdf_surface_create_for_stream(append_to_string, &out, style.width_pt, style.height_pt);
+      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE,
+                                     style.title.empty() ? "Hess-Lancaster chart" : style.title.c_str());
+      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "eyesim");
+      break;
+    case ImageFormat::Png:
+      surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(style.width_pt * style.png_scale),
+                                           static_cast<int>(style.height_pt * style.png_scale));
+      break;
+  }
+  cairo_t* cr = cairo_create(surface);
+  if (format == ImageFormat::Png) cairo_scale(cr, style.png_scale, style.png_scale);
+  draw(cr, charts, style);
+  cairo_show_page(cr);
+  const cairo_status_t status = cairo_status(cr);
+  cairo_destroy(cr);
+  if (format == ImageFormat::Png) cairo_surface_write_to_png_stream(surface, append_to_string, &out);
+  cairo_surface_finish(surface);
+  const cairo_status_t sstatus = cairo_surface_status(surface);
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS || sstatus != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(std::string("cairo: ") + cairo_status_to_string(status != CAIRO_STATUS_SUCCESS ? status : sstatus));
+  return out;
+}
+
+}  // namespace eyesim::reports

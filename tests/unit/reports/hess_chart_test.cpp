@@ -1,0 +1,95 @@
+// Hess chart drawing (reports/src/hess_chart.cpp): one drawing, three formats; the red points are
+// drawn where the numbers say (pixels sampled on the PNG, not a golden image).
+#include "eyesim/reports/hess_chart.hpp"
+
+#include <cairo.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "eyesim/engine/units.hpp"
+
+namespace eyesim::reports {
+namespace {
+
+struct Reader {
+  const std::string& data;
+  size_t pos = 0;
+};
+cairo_status_t read_png(void* closure, unsigned char* out, unsigned int length) {
+  auto* r = static_cast<Reader*>(closure);
+  if (r->pos + length > r->data.size()) return CAIRO_STATUS_READ_ERROR;
+  std::memcpy(out, r->data.data() + r->pos, length);
+  r->pos += length;
+  return CAIRO_STATUS_SUCCESS;
+}
+
+struct Rgb {
+  int r, g, b;
+};
+Rgb pixel(cairo_surface_t* s, double x, double y) {
+  const int stride = cairo_image_surface_get_stride(s);
+  const unsigned char* d = cairo_image_surface_get_data(s);
+  const unsigned char* p = d + static_cast<int>(y) * stride + 4 * static_cast<int>(x);
+  return {p[2], p[1], p[0]};  // ARGB32, little endian: B G R A
+}
+
+std::vector<clinical::HessChart> vi_charts() {
+  return clinical::compute_hess(clinical::build_patient_eyes(clinical::load_patient("r-vi-palsy"), ""),
+                                clinical::default_hess_targets());
+}
+
+TEST(HessChart, RedPointsAreWhereTheNumbersSay) {
+  const auto charts = vi_charts();
+  HessChartStyle style;
+  const std::string png = render_hess_charts(charts, style, ImageFormat::Png);
+  Reader reader{png};
+  cairo_surface_t* img = cairo_image_surface_create_from_png_stream(read_png, &reader);
+  ASSERT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
+  cairo_surface_flush(img);
+  for (const auto& chart : charts) {
+    const int panel = chart.plotted == Side::Left ? 0 : 1;
+    for (size_t i : {size_t{4}, size_t{5}}) {  // primary position and 15° right gaze
+      const auto& p = chart.points[i];
+      const Point2 red = hess_chart_position(charts, style, panel, units::rad_to_deg(p.following_eye.gaze.az),
+                                             units::rad_to_deg(p.following_eye.gaze.el));
+      const Rgb c = pixel(img, red.x, red.y);
+      EXPECT_GT(c.r, 180) << "panel " << panel << " point " << i;
+      EXPECT_LT(c.g, 90);
+      EXPECT_LT(c.b, 90);
+    }
+    // A blue target the red point has left (the esotropia moved it by > 3°).
+    const auto& primary = chart.points[4];
+    ASSERT_GT(std::abs(units::rad_to_deg(primary.hd)), 3);
+    const Point2 blue = hess_chart_position(charts, style, panel, 0, 0);
+    const Rgb c = pixel(img, blue.x, blue.y);
+    EXPECT_GT(c.b, 180);
+    EXPECT_LT(c.r, 90);
+  }
+  cairo_surface_destroy(img);
+}
+
+TEST(HessChart, SvgAndPdfAreWellFormed) {
+  const auto charts = vi_charts();
+  const std::string svg = render_hess_charts(charts, {}, ImageFormat::Svg);
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  const std::string pdf = render_hess_charts(charts, {}, ImageFormat::Pdf);
+  EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u);
+  EXPECT_NE(pdf.find("%%EOF"), std::string::npos);
+}
+
+// Points far outside ±35° (a large deviation) widen the axes instead of being clipped.
+TEST(HessChart, LargeDeviationsAreNotClipped) {
+  auto charts = vi_charts();
+  charts[0].points[4].following_eye.gaze.az = units::deg_to_rad(44);
+  HessChartStyle style;
+  // If the left panel's axes reach 44°, its point at +44° lies left of the right panel's −44°
+  // (the panels are separated by a margin); with ±35° axes it would spill into the right panel.
+  const Point2 far = hess_chart_position(charts, style, 0, 44, 0);
+  EXPECT_LT(far.x, hess_chart_position(charts, style, 1, -44, 0).x);
+}
+
+}  // namespace
+}  // namespace eyesim::reports
