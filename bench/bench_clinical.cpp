@@ -4,6 +4,7 @@
 
 #include "eyesim/clinical/hess.hpp"
 #include "eyesim/reports/hess_chart.hpp"
+#include "eyesim/reports/hess_report.hpp"
 
 namespace {
 
@@ -38,6 +39,16 @@ void BM_HessChartRender(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(reports::render_hess_charts(charts, {}, format));
 }
 BENCHMARK(BM_HessChartRender)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// The full report PDF including the Hess computation of both scenarios (issue #6 goal <= 300 ms).
+void BM_HessReportPdf(benchmark::State& state) {
+  const Patient p = load_patient("r-esotropia-plan");
+  reports::ReportOptions o;
+  o.date = "2026-12-12";
+  o.compare_with = "post-op";
+  for (auto _ : state) benchmark::DoNotOptimize(reports::render_hess_report(p, o));
+}
+BENCHMARK(BM_HessReportPdf)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

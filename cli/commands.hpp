@@ -15,5 +15,6 @@ int run_innervate(const Argv& args);
 int run_metabolic_map(const Argv& args);
 int run_hess(const Argv& args);
 int run_simulate(const Argv& args);
+int run_report(const Argv& args);
 
 }  // namespace eyesim::cli

@@ -19,6 +19,7 @@ struct Command {
 constexpr Command kCommands[] = {
     {"hess", "Hess-Lancaster charts of a patient under Hering's law", eyesim::cli::run_hess},
     {"model", "show a model's muscle table and primary-position values (model show)", eyesim::cli::run_model},
+    {"report", "the clinical Hess report of a patient as a PDF", eyesim::cli::run_report},
     {"simulate", "forward dynamics of the eyes: saccades, steps, ramps, microtremor", eyesim::cli::run_simulate},
     {"statics", "static equilibrium of one eye for given muscle activations", eyesim::cli::run_statics},
     {"innervate", "minimum-effort innervation holding one eye at a gaze direction", eyesim::cli::run_innervate},

@@ -6,6 +6,7 @@ add_library(eyesim_clinical
   src/patient.cpp
   src/patient_eyes.cpp
   src/hess.cpp
+  src/hess_reading.cpp
   src/validation.cpp
   ${EMBEDDED_PATIENTS_CPP})
 target_include_directories(eyesim_clinical

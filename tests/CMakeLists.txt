@@ -73,6 +73,6 @@ endif()
 add_test(NAME architecture.layers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers)
 
 # Reports: chart drawing.
-add_executable(reports_tests unit/reports/hess_chart_test.cpp)
+add_executable(reports_tests unit/reports/hess_chart_test.cpp unit/reports/hess_report_test.cpp)
 target_link_libraries(reports_tests PRIVATE eyesim_reports PkgConfig::CAIRO GTest::gtest_main)
 gtest_discover_tests(reports_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "drawing.hpp"
 #include "eyesim/engine/units.hpp"
 
 namespace eyesim::reports {
@@ -52,7 +53,9 @@ double ring_angle(const clinical::HessPoint& p) {
   return a < 0 ? a + 2 * units::kPi : a;
 }
 
-void text(cairo_t* cr, double x, double y, const std::string& s, double size, bool bold = false, double align = 0) {
+}  // namespace
+
+void draw_text(cairo_t* cr, double x, double y, const std::string& s, double size, bool bold, double align) {
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size);
   cairo_text_extents_t e;
@@ -61,10 +64,18 @@ void text(cairo_t* cr, double x, double y, const std::string& s, double size, bo
   cairo_show_text(cr, s.c_str());
 }
 
-void draw(cairo_t* cr, const std::vector<clinical::HessChart>& charts, const HessChartStyle& s) {
+namespace {
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, bool bold = false, double align = 0) {
+  draw_text(cr, x, y, s, size, bold, align);
+}
+
+}  // namespace
+
+void draw_hess_charts(cairo_t* cr, const std::vector<clinical::HessChart>& charts, const HessChartStyle& s) {
   const Layout L = make_layout(charts, s);
   cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
+  cairo_rectangle(cr, 0, 0, s.width_pt, s.height_pt);  // only our box: on a report page there is more
+  cairo_fill(cr);
   if (!s.title.empty()) {
     cairo_set_source_rgb(cr, 0, 0, 0);
     text(cr, s.width_pt / 2, 26, s.title, 16, true, 0.5);
@@ -108,7 +119,7 @@ void draw(cairo_t* cr, const std::vector<clinical::HessChart>& charts, const Hes
     }
     text(cr, x0 + size / 2, y0 + size + 26, "azimuth (deg), + patient's right", 9, false, 0.5);
     cairo_save(cr);
-    cairo_move_to(cr, x0 - 26, y0 + size / 2);
+    cairo_translate(cr, x0 - 26, y0 + size / 2);
     cairo_rotate(cr, -units::kPi / 2);
     text(cr, 0, 0, "elevation (deg)", 9, false, 0.5);
     cairo_restore(cr);
@@ -120,6 +131,7 @@ void draw(cairo_t* cr, const std::vector<clinical::HessChart>& charts, const Hes
     cairo_set_source_rgb(cr, 0.1, 0.3, 0.9);
     for (const auto& p : chart->points) {
       const Point2 q = to_page(L, panel, rad_to_deg(p.target.az), rad_to_deg(p.target.el));
+      cairo_new_path(cr);  // do not join the dot to wherever the last text ended
       cairo_arc(cr, q.x, q.y, 3.2, 0, 2 * units::kPi);
       cairo_fill(cr);
     }
@@ -134,6 +146,7 @@ void draw(cairo_t* cr, const std::vector<clinical::HessChart>& charts, const Hes
       if (ring.size() >= 3) {
         cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
         cairo_set_line_width(cr, 1.4);
+        cairo_new_path(cr);
         for (size_t i = 0; i <= ring.size(); ++i) {
           const auto* p = ring[i % ring.size()];
           const Point2 q = to_page(L, panel, rad_to_deg(p->following_eye.gaze.az), rad_to_deg(p->following_eye.gaze.el));
@@ -146,6 +159,7 @@ void draw(cairo_t* cr, const std::vector<clinical::HessChart>& charts, const Hes
       if (!p.converged) continue;
       const Point2 q = to_page(L, panel, rad_to_deg(p.following_eye.gaze.az), rad_to_deg(p.following_eye.gaze.el));
       cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+      cairo_new_path(cr);
       cairo_arc(cr, q.x, q.y, 3.6, 0, 2 * units::kPi);
       cairo_fill(cr);
       char buf[32];
@@ -155,8 +169,6 @@ void draw(cairo_t* cr, const std::vector<clinical::HessChart>& charts, const Hes
     }
   }
 }
-
-}  // namespace
 
 std::optional<ImageFormat> image_format_from_name(const std::string& name) {
   if (name == "svg") return ImageFormat::Svg;
@@ -191,7 +203,7 @@ std::string render_hess_charts(const std::vector<clinical::HessChart>& charts, c
   }
   cairo_t* cr = cairo_create(surface);
   if (format == ImageFormat::Png) cairo_scale(cr, style.png_scale, style.png_scale);
-  draw(cr, charts, style);
+  draw_hess_charts(cr, charts, style);
   cairo_show_page(cr);
   const cairo_status_t status = cairo_status(cr);
   cairo_destroy(cr);

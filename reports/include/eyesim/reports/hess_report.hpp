@@ -1,0 +1,29 @@
+#pragma once
+/// The clinical Hess report as a PDF (issue #6): page 1 — identity, date, model, disorders and
+/// surgeries in clinical words, the derived reading, both Hess charts, both squint-angle tables and
+/// an info box; with a comparison, a page of pre- vs post-op charts and the change per gaze; a last
+/// page with the per-muscle parameters that differ from the healthy reference. PDF metadata set.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eyesim/clinical/hess.hpp"
+
+namespace eyesim::reports {
+
+struct ReportOptions {
+  bool pd_units = true;          ///< deviations in prism dioptres (else degrees)
+  bool letter = false;           ///< US Letter instead of A4
+  std::string date;              ///< printed date (YYYY-MM-DD); empty = today (UTC)
+  std::string scenario = "pre-op";
+  std::optional<std::string> compare_with;  ///< a second scenario for the comparison page
+};
+
+/// Computes the charts it needs and returns the PDF bytes. Throws InputError for an unknown
+/// scenario, std::runtime_error if cairo fails.
+std::string render_hess_report(const clinical::Patient& patient, const ReportOptions& options);
+
+/// The disorders and surgeries of one eye in clinical words, e.g. "VI nerve palsy, 50 %".
+std::vector<std::string> describe_eye(const clinical::EyeSpec& eye, const std::vector<clinical::Surgery>& planned);
+
+}  // namespace eyesim::reports
