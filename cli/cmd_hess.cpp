@@ -31,7 +31,9 @@ eyes; the plotted point is where the other eye settles.
                    default inner (9 at 15 deg) and outer (8 at 30 deg) fields
   --units U        deviations in deg (default) or pd (prism dioptres, 100·tan per component)
   --json           the JSON of docs/cli.md
-  --format F -o FILE  draw the charts instead: svg, png or pdf (written atomically)
+  --format F -o FILE  draw the charts instead: svg, png or pdf (written atomically); measured
+                   points of the patient file are drawn in green
+  --overlay NAME   with --format: draw scenario NAME over the charts (orange, dashed, legend)
 
 Signs (SEE++): HD + = eso (towards the nose); VD + = left eye lower with the right eye fixing,
 right eye higher with the left eye fixing; torsion + = incyclo. Tables are in the patient's
@@ -66,7 +68,7 @@ double in_units(double rad, bool pd) { return pd ? units::rad_to_pd(rad) : rad_t
 }  // namespace
 
 int run_hess(const Argv& argv) {
-  const Args args(argv, {"--scenario", "--fixing", "--targets", "--units", "--format", "-o"}, {"--json", "--list"});
+  const Args args(argv, {"--scenario", "--fixing", "--targets", "--units", "--format", "-o", "--overlay"}, {"--json", "--list"});
   if (args.flag("--help")) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -92,6 +94,8 @@ int run_hess(const Argv& argv) {
     if (args.flag("--json")) throw InputError("--format", "cannot be combined with --json");
   } else if (args.value("-o")) {
     throw InputError("-o", "needs --format svg|png|pdf");
+  } else if (args.value("--overlay")) {
+    throw InputError("--overlay", "needs --format svg|png|pdf -o FILE");
   }
   const std::vector<clinical::HessTarget> targets =
       args.value("--targets") ? read_targets(*args.value("--targets")) : clinical::default_hess_targets();
@@ -166,6 +170,13 @@ int run_hess(const Argv& argv) {
     style.title = patient.name.empty() ? patient.id : patient.name;
     if (eyes.scenario != "pre-op") style.title += " (" + eyes.scenario + ")";
     style.png_scale = 1.5;
+    style.label = eyes.scenario;
+    style.measured = reports::measured_points(patient);
+    if (const auto ov = args.value("--overlay")) {
+      const clinical::PatientEyes other = clinical::build_patient_eyes(patient, *ov);
+      style.overlay = clinical::compute_hess(other, targets, fixing);
+      style.overlay_label = other.scenario;
+    }
     write_file_atomically(*args.value("-o"), reports::render_hess_charts(charts, style, *image));
     return failed == 0 ? 0 : 1;
   }

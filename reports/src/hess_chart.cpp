@@ -5,6 +5,7 @@
 #include <cairo.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <cmath>
 #include <stdexcept>
 
@@ -135,39 +136,93 @@ void draw_hess_charts(cairo_t* cr, const std::vector<clinical::HessChart>& chart
       cairo_arc(cr, q.x, q.y, 3.2, 0, 2 * units::kPi);
       cairo_fill(cr);
     }
-    // Plotted (red) positions joined around each field's ring.
-    for (const std::string field : {"inner", "outer", "custom"}) {
-      std::vector<const clinical::HessPoint*> ring;
-      for (const auto& p : chart->points)
-        if (p.field == field && p.converged &&
-            (std::abs(p.target.az) > 1e-9 || std::abs(p.target.el) > 1e-9 || field != "inner"))
-          ring.push_back(&p);
-      std::sort(ring.begin(), ring.end(), [](auto a, auto b) { return ring_angle(*a) < ring_angle(*b); });
-      if (ring.size() >= 3) {
-        cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
-        cairo_set_line_width(cr, 1.4);
-        cairo_new_path(cr);
-        for (size_t i = 0; i <= ring.size(); ++i) {
-          const auto* p = ring[i % ring.size()];
-          const Point2 q = to_page(L, panel, rad_to_deg(p->following_eye.gaze.az), rad_to_deg(p->following_eye.gaze.el));
-          i == 0 ? cairo_move_to(cr, q.x, q.y) : cairo_line_to(cr, q.x, q.y);
+    auto plot_set = [&](const clinical::HessChart& c, double r, double g, double b, bool dashed, bool labels) {
+      // Plotted positions joined around each field's ring.
+      for (const std::string field : {"inner", "outer", "custom"}) {
+        std::vector<const clinical::HessPoint*> ring;
+        for (const auto& p : c.points)
+          if (p.field == field && p.converged &&
+              (std::abs(p.target.az) > 1e-9 || std::abs(p.target.el) > 1e-9 || field != "inner"))
+            ring.push_back(&p);
+        std::sort(ring.begin(), ring.end(), [](auto a, auto b) { return ring_angle(*a) < ring_angle(*b); });
+        if (ring.size() >= 3) {
+          cairo_set_source_rgb(cr, r, g, b);
+          cairo_set_line_width(cr, 1.4);
+          const double dash[] = {5.0, 3.0};
+          cairo_set_dash(cr, dash, dashed ? 2 : 0, 0);
+          cairo_new_path(cr);
+          for (size_t i = 0; i <= ring.size(); ++i) {
+            const auto* p = ring[i % ring.size()];
+            const Point2 q = to_page(L, panel, rad_to_deg(p->following_eye.gaze.az), rad_to_deg(p->following_eye.gaze.el));
+            i == 0 ? cairo_move_to(cr, q.x, q.y) : cairo_line_to(cr, q.x, q.y);
+          }
+          cairo_stroke(cr);
+          cairo_set_dash(cr, dash, 0, 0);
         }
-        cairo_stroke(cr);
       }
-    }
-    for (const auto& p : chart->points) {
-      if (!p.converged) continue;
-      const Point2 q = to_page(L, panel, rad_to_deg(p.following_eye.gaze.az), rad_to_deg(p.following_eye.gaze.el));
-      cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+      for (const auto& p : c.points) {
+        if (!p.converged) continue;
+        const Point2 q = to_page(L, panel, rad_to_deg(p.following_eye.gaze.az), rad_to_deg(p.following_eye.gaze.el));
+        cairo_set_source_rgb(cr, r, g, b);
+        cairo_new_path(cr);
+        cairo_arc(cr, q.x, q.y, 3.6, 0, 2 * units::kPi);
+        if (dashed) {
+          cairo_set_line_width(cr, 1.2);
+          cairo_stroke(cr);  // hollow markers for the overlay
+        } else {
+          cairo_fill(cr);
+        }
+        if (!labels) continue;
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%+.1f%s", rad_to_deg(p.torsion), p.reachable ? "" : "*");
+        cairo_set_source_rgb(cr, 0.55 * r, 0.55 * g, 0.55 * b);
+        text(cr, q.x + 5, q.y - 4, buf, 7);
+      }
+    };
+    plot_set(*chart, 0.85, 0.1, 0.1, false, s.overlay.empty());
+    for (const auto& oc : s.overlay)
+      if (oc.plotted == chart->plotted) plot_set(oc, 0.95, 0.55, 0.0, true, true);
+    // Measured points (green squares).
+    for (const auto& m : s.measured) {
+      if (m.plotted != chart->plotted) continue;
+      const Point2 q = to_page(L, panel, m.az_deg, m.el_deg);
+      cairo_set_source_rgb(cr, 0.1, 0.6, 0.2);
       cairo_new_path(cr);
-      cairo_arc(cr, q.x, q.y, 3.6, 0, 2 * units::kPi);
+      cairo_rectangle(cr, q.x - 3.5, q.y - 3.5, 7, 7);
       cairo_fill(cr);
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%+.1f%s", rad_to_deg(p.torsion), p.reachable ? "" : "*");
-      cairo_set_source_rgb(cr, 0.55, 0.05, 0.05);
-      text(cr, q.x + 5, q.y - 4, buf, 7);
     }
   }
+  // Legend.
+  double lx = L.panel_x[0], ly = L.title_band + 16;  // between the subtitle and the panel titles
+  auto legend = [&](double r, double g, double b, bool hollow, const std::string& label) {
+    cairo_set_source_rgb(cr, r, g, b);
+    cairo_new_path(cr);
+    cairo_arc(cr, lx + 4, ly - 3, 3.5, 0, 2 * units::kPi);
+    hollow ? cairo_stroke(cr) : cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    text(cr, lx + 12, ly, label, 9);
+    lx += 30 + 6.0 * label.size();
+  };
+  legend(0.1, 0.3, 0.9, false, "intended");
+  legend(0.85, 0.1, 0.1, false, s.label);
+  if (!s.overlay.empty()) legend(0.95, 0.55, 0.0, true, s.overlay_label.empty() ? "overlay" : s.overlay_label);
+  if (!s.measured.empty()) legend(0.1, 0.6, 0.2, false, "measured");
+}
+
+std::vector<MeasuredPoint> measured_points(const clinical::Patient& patient) {
+  std::vector<MeasuredPoint> out;
+  if (patient.measured_json.empty()) return out;
+  const nlohmann::json m = nlohmann::json::parse(patient.measured_json, nullptr, false);
+  if (m.is_discarded() || !m.contains("charts")) return out;
+  for (const auto& c : m["charts"]) {
+    const Side plotted = c["fixing"] == "right" ? Side::Left : Side::Right;
+    for (const auto& p : c["points"]) {
+      if (!p.contains("following_eye")) continue;
+      out.push_back({plotted, p["target"]["az"].get<double>(), p["target"]["el"].get<double>(),
+                     p["following_eye"]["az"].get<double>(), p["following_eye"]["el"].get<double>()});
+    }
+  }
+  return out;
 }
 
 std::optional<ImageFormat> image_format_from_name(const std::string& name) {

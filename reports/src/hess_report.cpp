@@ -203,6 +203,8 @@ std::string render_hess_report(const clinical::Patient& patient, const ReportOpt
   cs.width_pt = 720;  // drawn at 720 pt and scaled by ~0.72: chart labels stay legible in print
   cs.height_pt = 390;
   cs.pd_units = o.pd_units;
+  cs.label = eyes.scenario;
+  cs.measured = measured_points(patient);
   const double k = (W - 2 * M) / cs.width_pt;
   cairo_save(cr);
   cairo_translate(cr, M, y);

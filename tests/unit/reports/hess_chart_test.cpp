@@ -80,6 +80,41 @@ TEST(HessChart, SvgAndPdfAreWellFormed) {
   EXPECT_NE(pdf.find("%%EOF"), std::string::npos);
 }
 
+// Overlay (post-op, orange) and measured points (green) are drawn where their numbers say.
+TEST(HessChart, OverlayAndMeasuredPoints) {
+  const clinical::Patient p = clinical::parse_patient_json(R"({"schema":"eyesim.patient/1","id":"m",
+    "eyes":{"right":{"disorders":[{"type":"nerve_palsy","nerve":"VI","severity":0.5}]}},
+    "scenarios":{"post":{"right":{"surgeries":[{"type":"recession","muscle":"MR","mm":3}]}}},
+    "measured":{"charts":[{"fixing":"left","points":[{"target":{"az":15,"el":15},"following_eye":{"az":7,"el":22}}]}]}})");
+  const auto targets = clinical::default_hess_targets();
+  const auto pre = clinical::compute_hess(clinical::build_patient_eyes(p, ""), targets);
+  HessChartStyle style;
+  style.overlay = clinical::compute_hess(clinical::build_patient_eyes(p, "post"), targets);
+  style.overlay_label = "post";
+  style.measured = measured_points(p);
+  ASSERT_EQ(style.measured.size(), 1u);
+  EXPECT_EQ(style.measured[0].plotted, Side::Right);
+  const std::string png = render_hess_charts(pre, style, ImageFormat::Png);
+  Reader reader{png};
+  cairo_surface_t* img = cairo_image_surface_create_from_png_stream(read_png, &reader);
+  ASSERT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
+  const Point2 g = hess_chart_position(pre, style, 1, 7, 22);
+  const Rgb green = pixel(img, g.x, g.y);
+  EXPECT_GT(green.g, 120);
+  EXPECT_LT(green.r, 80);
+  // The overlay's primary-position point of the right-eye panel: a hollow orange ring (sample its rim).
+  const auto& post_primary = style.overlay[1].points[4];
+  const Point2 o = hess_chart_position(pre, style, 1, units::rad_to_deg(post_primary.following_eye.gaze.az),
+                                       units::rad_to_deg(post_primary.following_eye.gaze.el));
+  bool orange = false;
+  for (double dx = -4.5; dx <= 4.5; dx += 0.5) {
+    const Rgb c = pixel(img, o.x + dx, o.y);
+    orange |= c.r > 200 && c.g > 100 && c.g < 190 && c.b < 80;
+  }
+  EXPECT_TRUE(orange);
+  cairo_surface_destroy(img);
+}
+
 // Points far outside ±35° (a large deviation) widen the axes instead of being clipped.
 TEST(HessChart, LargeDeviationsAreNotClipped) {
   auto charts = vi_charts();

@@ -16,8 +16,22 @@ enum class ImageFormat { Svg, Png, Pdf };
 /// "svg", "png", "pdf" → format; nullopt otherwise.
 std::optional<ImageFormat> image_format_from_name(const std::string& name);
 
+/// A measured following-eye position (green): from the patient file's "measured" charts.
+struct MeasuredPoint {
+  Side plotted = Side::Left;  ///< the eye that was plotted (the other one fixed)
+  double target_az_deg = 0, target_el_deg = 0, az_deg = 0, el_deg = 0;
+};
+/// The measured points of a patient file's "measured" block that give following_eye positions
+/// (points with only a deviation are not drawn).
+std::vector<MeasuredPoint> measured_points(const clinical::Patient& patient);
+
 struct HessChartStyle {
   double width_pt = 960, height_pt = 520;  ///< page size in points (PNG: pixels at 1×)
+  /// Optional second set of charts (e.g. post-op) drawn over the first in orange, dashed, with a
+  /// legend naming both.
+  std::vector<clinical::HessChart> overlay;
+  std::string label = "plotted eye", overlay_label;
+  std::vector<MeasuredPoint> measured;  ///< drawn in green
   double png_scale = 1.0;                  ///< PNG pixels per point
   std::string title;                       ///< e.g. the patient's name; empty = none
   bool pd_units = false;                   ///< print deviations in prism dioptres (axes stay in degrees)
