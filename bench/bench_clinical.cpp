@@ -2,9 +2,12 @@
 // nine-point charts, one core, for a normal and a palsied patient; building a patient's eyes.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include "eyesim/clinical/hess.hpp"
 #include "eyesim/reports/hess_chart.hpp"
 #include "eyesim/reports/hess_report.hpp"
+#include "eyesim/reports/plots.hpp"
 
 namespace {
 
@@ -49,6 +52,29 @@ void BM_HessReportPdf(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(reports::render_hess_report(p, o));
 }
 BENCHMARK(BM_HessReportPdf)->Unit(benchmark::kMillisecond);
+
+// Drawing a 0.5 s trajectory at 1 kHz (both eyes, 501 samples) and a 21 × 21 metabolic map, as
+// `simulate --plot` and `metabolic-map --plot` do (the data are synthetic: this times the drawing).
+void BM_TrajectoryPlotRender(benchmark::State& state) {
+  std::vector<TrajectorySample> traj(501);
+  for (size_t i = 0; i < traj.size(); ++i) {
+    traj[i].time = 1e-3 * static_cast<double>(i);
+    traj[i].right.pose.h = traj[i].left.pose.h = 0.2 * std::tanh(50 * (traj[i].time - 0.1));
+  }
+  const auto format = static_cast<reports::ImageFormat>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(reports::render_trajectory_plot(traj, true, true, {}, format));
+}
+BENCHMARK(BM_TrajectoryPlotRender)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_MetabolicMapPlotRender(benchmark::State& state) {
+  const int n = 21;
+  std::vector<reports::MetabolicMapCell> grid;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) grid.push_back({i / 20.0, j / 20.0, 40.0 * (j - i) / 20.0, 0.01 + 0.002 * (i + j), true});
+  const auto format = static_cast<reports::ImageFormat>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(reports::render_metabolic_map_plot(grid, n, {}, {}, format));
+}
+BENCHMARK(BM_MetabolicMapPlotRender)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,17 +1,20 @@
 // eyesim metabolic-map: the seed's Fig. 4 as data — energy of holding 1 s over an LR × MR grid.
 #include <cstdio>
+#include <optional>
 
 #include "commands.hpp"
 #include "eyesim/engine/innervation.hpp"
 #include "eyesim/engine/statics.hpp"
 #include "eyesim/engine/units.hpp"
+#include "eyesim/engine/atomic_file.hpp"
+#include "eyesim/reports/plots.hpp"
 #include "output.hpp"
 
 namespace eyesim::cli {
 namespace {
 
 constexpr const char* kHelp = R"(Usage: eyesim metabolic-map [--eye right|left] [--grid N] [--others A]
-                            [--model NAME|FILE] [--json | --csv]
+                            [--model NAME|FILE] [--json | --csv] [--plot FILE.svg|png|pdf]
 
 The OpenEyeSim paper's Fig. 4 as data: for every point of an N × N grid of lateral and medial
 rectus activations in [0, 1] (the other four muscles fixed at A, default 0.05), the static
@@ -22,12 +25,14 @@ minimum-effort and minimum-metabolic innervations for -30, 0 and +30 deg of hori
   --grid N     points per axis (2..101, default 21)
   --others A   activation of SR, IR, SO, IO on the grid (default 0.05)
   --json       JSON on stdout; --csv: one line per grid point
+  --plot FILE  also draw the map (energy in colour, iso-position lines every 10 deg, the
+               minimum-effort and minimum-metabolic marks); the extension picks SVG, PNG or PDF
 )";
 
 }  // namespace
 
 int run_metabolic_map(const Argv& argv) {
-  const Args args(argv, {"--eye", "--grid", "--others", "--model"}, {"--json", "--csv"});
+  const Args args(argv, {"--eye", "--grid", "--others", "--model", "--plot"}, {"--json", "--csv"});
   if (args.flag("--help")) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -41,6 +46,8 @@ int run_metabolic_map(const Argv& argv) {
   const int n = static_cast<int>(n_real);
   const double others = parse_number_list(args.value_or("--others", "0.05"), 1, "--others")[0];
   if (!(others >= 0 && others <= 1)) throw InputError("--others", "must be in [0, 1]");
+  std::optional<reports::ImageFormat> plot_format;
+  if (const auto p = args.value("--plot")) plot_format = plot_format_for(*p, "--plot");
   const OculomotorModel model = load_model_option(args);
   const EyeModel& eye = model.eye(side);
 
@@ -93,6 +100,24 @@ int run_metabolic_map(const Argv& argv) {
                               {"grid_points", n},                   {"grid", grid},
                               {"minimum_effort", marks}};
   require_finite_json(doc);
+  if (plot_format) {
+    std::vector<reports::MetabolicMapCell> cells;
+    for (const auto& g : grid) {
+      const bool ok = g["status"] == "converged";
+      cells.push_back({g["LR"].get<double>(), g["MR"].get<double>(), ok ? g["h_deg"].get<double>() : 0.0,
+                       ok ? g["energy_J"].get<double>() : 0.0, ok});
+    }
+    std::vector<reports::MetabolicMapMark> plot_marks;
+    for (const auto& mk : marks)
+      if (mk["status"] == "solved")
+        plot_marks.push_back({mk["activations"]["LR"].get<double>(), mk["activations"]["MR"].get<double>(),
+                              mk["objective"].get<std::string>() + " " + fixed(mk["h_deg"].get<double>(), 0) + "°"});
+    reports::PlotStyle style;
+    style.title = "Metabolic energy of holding 1 s, " + std::string(side_name(side)) + " eye (model " + model.name +
+                  "), SR/IR/SO/IO at " + fixed(others, 2);
+    write_file_atomically(*args.value("--plot"), reports::render_metabolic_map_plot(cells, n, plot_marks, style,
+                                                                                    *plot_format));
+  }
   if (args.flag("--csv")) {
     std::printf("LR,MR,status,h_deg,v_deg,t_deg,energy_J\n");
     for (const auto& g : grid) {

@@ -2,12 +2,14 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
 #include "eyesim/engine/atomic_file.hpp"
 #include "eyesim/engine/excitation.hpp"
 #include "eyesim/engine/units.hpp"
+#include "eyesim/reports/plots.hpp"
 #include "output.hpp"
 
 namespace eyesim::cli {
@@ -21,7 +23,7 @@ constexpr const char* kHelp = R"(Usage: eyesim simulate (--saccade AZ,EL | --ste
                        [--from AZ,EL] [--eyes both|right|left] [--duration S] [--rate HZ]
                        [--noise SIGMA] [--noise-cutoff HZ] [--seed N] [--accuracy A]
                        [--integrator cpodes|rkm|see2] [--model NAME|FILE]
-                       [--format csv|json|sto] [-o FILE]
+                       [--format csv|json|sto] [-o FILE] [--plot FILE.svg|png|pdf]
 
 Forward dynamics (Simbody) of the eyes under yoked gaze commands; each command's excitations
 come from the clinic's innervation law (tonic, Listing torsion) for that gaze. The plant starts
@@ -44,6 +46,8 @@ settled at the first command.
   --rate HZ         output samples per second (default 1000)
   --format F        csv (default), json or sto (OpenSim storage, degrees)
   -o FILE           write there (atomically) instead of stdout
+  --plot FILE       also draw the run (pose, angular speed, activations against time, as in the
+                    paper's Figs. 8-10); the extension picks SVG, PNG or PDF
 
 CSV columns: time_s, then per eye <eye>_h_deg, <eye>_v_deg, <eye>_t_deg, <eye>_speed_dps,
 <eye>_<M>_activation, <eye>_<M>_tension_g (M = LR, MR, SR, IR, SO, IO), <eye>_metabolic_W.
@@ -98,12 +102,23 @@ double positive_option(const Args& args, const std::string& name, double fallbac
   return x;
 }
 
+std::string describe_input(const Args& args) {
+  for (const char* o : {"--saccade", "--steps", "--sequence", "--hold", "--firing-rate"})
+    if (const auto v = args.value(o)) {
+      std::string d = std::string(o) + " " + *v;
+      if (std::string(o) == "--saccade") d = "--from " + args.value_or("--from", "0,0") + " " + d;
+      if (args.value("--noise")) d += " --noise " + *args.value("--noise");
+      return d;
+    }
+  return "";
+}
+
 }  // namespace
 
 int run_simulate(const Argv& argv) {
   const Args args(argv,
                   {"--saccade", "--steps", "--sequence", "--hold", "--firing-rate", "--distance", "--from", "--eyes", "--duration", "--rate", "--noise",
-                   "--noise-cutoff", "--seed", "--accuracy", "--integrator", "--model", "--format", "-o"},
+                   "--noise-cutoff", "--seed", "--accuracy", "--integrator", "--model", "--format", "-o", "--plot"},
                   {});
   if (args.flag("--help")) {
     std::fputs(kHelp, stdout);
@@ -116,6 +131,8 @@ int run_simulate(const Argv& argv) {
     throw InputError("--saccade", "give exactly one of --saccade, --steps, --sequence, --hold, --firing-rate");
   const std::string format = args.value_or("--format", "csv");
   if (format != "csv" && format != "json" && format != "sto") throw InputError("--format", "must be csv, json or sto");
+  std::optional<reports::ImageFormat> plot_format;
+  if (const auto p = args.value("--plot")) plot_format = plot_format_for(*p, "--plot");
   SimulationOptions so;
   const std::string eyes = args.value_or("--eyes", "both");
   if (eyes != "both" && eyes != "right" && eyes != "left") throw InputError("--eyes", "must be both, right or left");
@@ -223,6 +240,12 @@ int run_simulate(const Argv& argv) {
       }
       out += "\n";
     }
+  }
+  if (plot_format) {
+    reports::PlotStyle style;
+    style.title = "eyesim simulate " + describe_input(args) + " (model " + model.name + ")";
+    write_file_atomically(*args.value("--plot"), reports::render_trajectory_plot(traj, so.simulate_right,
+                                                                               so.simulate_left, style, *plot_format));
   }
   if (const auto path = args.value("-o")) write_file_atomically(*path, out);
   else std::fputs(out.c_str(), stdout);

@@ -1,36 +1,60 @@
 // eyesim validate: the validation table (quantity, ours, published, source, tolerance, pass).
 #include <cstdio>
+#include <map>
 
 #include "commands.hpp"
 #include "eyesim/clinical/validation.hpp"
+#include "eyesim/engine/atomic_file.hpp"
 #include "eyesim/engine/validation.hpp"
+#include "eyesim/reports/plots.hpp"
 #include "output.hpp"
 
 namespace eyesim::cli {
 namespace {
 
-constexpr const char* kHelp = R"(Usage: eyesim validate [--model NAME|FILE] [--json]
+constexpr const char* kHelp = R"(Usage: eyesim validate [--model NAME|FILE] [--json] [--main-sequence-plot FILE.svg|png|pdf]
 
 Runs every validation check that exists and prints one row per check: the quantity, our
 value, the reference value with its source, the tolerance and pass/fail.
+--main-sequence-plot FILE draws the saccade rows (peak velocity and duration against amplitude)
+over the human normative band; the extension picks SVG, PNG or PDF.
 Exit codes: 0 all pass, 1 at least one fails, 2 bad input.
 )";
 
 }  // namespace
 
 int run_validate(const Argv& argv) {
-  const Args args(argv, {"--model"}, {"--json"});
+  const Args args(argv, {"--model", "--main-sequence-plot"}, {"--json"});
   if (args.flag("--help")) {
     std::fputs(kHelp, stdout);
     return 0;
   }
   if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
+  const auto plot_path = args.value("--main-sequence-plot");
+  std::optional<reports::ImageFormat> plot_format;
+  if (plot_path) plot_format = plot_format_for(*plot_path, "--main-sequence-plot");
   const OculomotorModel model = load_model_option(args);
   std::vector<ValidationRow> rows = run_engine_validation(model);
   // The clinical rows use the example patients, which name the built-in model.
   if (!args.value("--model")) {
     const std::vector<ValidationRow> clinical = clinical::run_clinical_validation();
     rows.insert(rows.end(), clinical.begin(), clinical.end());
+  }
+  if (plot_path) {
+    // The saccade rows carry their amplitude in the id: saccade.peak_velocity.5, saccade.duration.5.
+    std::map<double, reports::MainSequencePoint> by_amplitude;
+    for (const ValidationRow& r : rows)
+      for (const std::string prefix : {"saccade.peak_velocity.", "saccade.duration."})
+        if (r.id.rfind(prefix, 0) == 0) {
+          const double a = std::stod(r.id.substr(prefix.size()));
+          auto& p = by_amplitude.try_emplace(a, reports::MainSequencePoint{a, 0, 0}).first->second;
+          (prefix == "saccade.duration." ? p.duration_ms : p.peak_velocity_dps) = r.ours;
+        }
+    std::vector<reports::MainSequencePoint> points;
+    for (const auto& [a, p] : by_amplitude) points.push_back(p);
+    reports::PlotStyle style;
+    style.title = "Saccade main sequence, right eye, model " + model.name;
+    write_file_atomically(*plot_path, reports::render_main_sequence_plot(points, style, plot_format.value()));
   }
   int failures = 0;
   nlohmann::json j = nlohmann::json::array();

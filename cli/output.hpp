@@ -9,6 +9,7 @@
 #include "eyesim/engine/errors.hpp"
 #include "eyesim/engine/eye_model.hpp"
 #include "eyesim/engine/statics.hpp"
+#include "eyesim/reports/hess_chart.hpp"
 
 namespace eyesim::cli {
 
@@ -32,6 +33,9 @@ Side parse_side_option(const Args& args, bool required);
 nlohmann::json muscle_state_json(const MuscleState& s);
 /// The whole `statics --json` document.
 nlohmann::json equilibrium_json(const OculomotorModel& model, Side side, const EquilibriumResult& r);
+
+/// Image format of a --plot FILE from its extension (.svg, .png, .pdf); throws InputError(option).
+reports::ImageFormat plot_format_for(const std::string& path, const std::string& option);
 
 /// Rounds to a fixed number of decimals for printing (JSON keeps full precision).
 std::string fixed(double x, int decimals);

@@ -2,6 +2,7 @@ include(GoogleTest)
 
 # Unit tests of the engine, one file per engine source (tests/unit/engine/<name>_test.cpp).
 add_executable(engine_unit_tests
+  unit/engine/atomic_file_test.cpp
   unit/engine/frames_test.cpp
   unit/engine/curves_test.cpp
   unit/engine/muscle_test.cpp
@@ -73,6 +74,6 @@ endif()
 add_test(NAME architecture.layers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers)
 
 # Reports: chart drawing.
-add_executable(reports_tests unit/reports/hess_chart_test.cpp unit/reports/hess_report_test.cpp)
+add_executable(reports_tests unit/reports/hess_chart_test.cpp unit/reports/hess_report_test.cpp unit/reports/plots_test.cpp)
 target_link_libraries(reports_tests PRIVATE eyesim_reports PkgConfig::CAIRO GTest::gtest_main)
 gtest_discover_tests(reports_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)

@@ -81,7 +81,7 @@ HessReading read_hess(const std::vector<HessChart>& charts, bool pd, double thre
   // than its target square (the reading rule works on the squares, not relative to the centre).
   double best = 0, best_az = 0, best_el = 0;
   for (const auto& p : paretic_chart.points) {
-    if (!p.converged || p.field != "inner" || !centre || p.target.az == 0 && p.target.el == 0) continue;
+    if (!p.converged || p.field != "inner" || !centre || (p.target.az == 0 && p.target.el == 0)) continue;
     const double ux = p.target.az, uy = p.target.el, n = std::hypot(ux, uy);
     const double dx = p.following_eye.gaze.az - p.target.az;
     const double dy = p.following_eye.gaze.el - p.target.el;

@@ -1,6 +1,7 @@
 #include "eyesim/engine/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -9,32 +10,57 @@
 #include "eyesim/engine/errors.hpp"
 
 namespace eyesim {
+namespace {
 
-void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
+[[noreturn]] void fail(const std::string& path, const char* what, int err) {
+  throw WriteError(path + ": " + what + ": " + std::strerror(err));
+}
+
+// Writes everything or returns the errno of the failure (0 on success).
+int write_all(int fd, const std::string& content) {
   size_t done = 0;
   while (done < content.size()) {
     const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
     if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw InputError(path, std::string("cannot write: ") + std::strerror(err));
+      if (errno == EINTR) continue;
+      return errno;
     }
     done += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw InputError(path, std::string("cannot write: ") + std::strerror(err));
+  return 0;
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) fail(path, "cannot write", EISDIR);
+    // A device or pipe (-o /dev/stdout, a FIFO): there is nothing to replace atomically, and
+    // renaming over it would destroy it; write straight into it.
+    if (!S_ISREG(st.st_mode)) {
+      const int fd = ::open(path.c_str(), O_WRONLY);
+      if (fd < 0) fail(path, "cannot write", errno);
+      const int err = write_all(fd, content);
+      ::close(fd);
+      if (err != 0) fail(path, "cannot write", err);
+      return;
+    }
   }
-  if (::close(fd) != 0 || ::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) fail(path, "cannot write", errno);
+  int err = write_all(fd, content);
+  if (err == 0 && ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) {
     ::unlink(tmp.c_str());
-    throw InputError(path, std::string("cannot replace: ") + std::strerror(err));
+    fail(path, "cannot write", err);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    err = errno;
+    ::unlink(tmp.c_str());
+    fail(path, "cannot replace", err);
   }
 }
 

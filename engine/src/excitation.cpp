@@ -181,7 +181,7 @@ ExcitationFunction add_activation_noise(ExcitationFunction base, double sigma, d
     const auto& s = *samples;
     const double x = std::clamp(t / dt, 0.0, static_cast<double>(s.size() - 2));
     const size_t i = static_cast<size_t>(x);
-    const double f = x - i;
+    const double f = x - static_cast<double>(i);
     for (int k = 0; k < kNumMuscles; ++k) {
       r.values[k] += (1 - f) * s[i][k] + f * s[i + 1][k];
       l.values[k] += (1 - f) * s[i][kNumMuscles + k] + f * s[i + 1][kNumMuscles + k];

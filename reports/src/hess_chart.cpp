@@ -13,14 +13,15 @@
 #include "eyesim/engine/units.hpp"
 
 namespace eyesim::reports {
-namespace {
-
-using units::rad_to_deg;
 
 cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
   return CAIRO_STATUS_SUCCESS;
 }
+
+namespace {
+
+using units::rad_to_deg;
 
 // Panel geometry: two square plotting areas side by side under a title band.
 struct Layout {
@@ -144,7 +145,7 @@ void draw_hess_charts(cairo_t* cr, const std::vector<clinical::HessChart>& chart
           if (p.field == field && p.converged &&
               (std::abs(p.target.az) > 1e-9 || std::abs(p.target.el) > 1e-9 || field != "inner"))
             ring.push_back(&p);
-        std::sort(ring.begin(), ring.end(), [](auto a, auto b) { return ring_angle(*a) < ring_angle(*b); });
+        std::sort(ring.begin(), ring.end(), [](auto p, auto q) { return ring_angle(*p) < ring_angle(*q); });
         if (ring.size() >= 3) {
           cairo_set_source_rgb(cr, r, g, b);
           cairo_set_line_width(cr, 1.4);
@@ -201,7 +202,7 @@ void draw_hess_charts(cairo_t* cr, const std::vector<clinical::HessChart>& chart
     hollow ? cairo_stroke(cr) : cairo_fill(cr);
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
     text(cr, lx + 12, ly, label, 9);
-    lx += 30 + 6.0 * label.size();
+    lx += 30 + 6.0 * static_cast<double>(label.size());
   };
   legend(0.1, 0.3, 0.9, false, "intended");
   legend(0.85, 0.1, 0.1, false, s.label);
@@ -237,28 +238,27 @@ Point2 hess_chart_position(const std::vector<clinical::HessChart>& charts, const
   return to_page(make_layout(charts, style), panel, az_deg, el_deg);
 }
 
-std::string render_hess_charts(const std::vector<clinical::HessChart>& charts, const HessChartStyle& style,
-                               ImageFormat format) {
+std::string render_figure(ImageFormat format, double width_pt, double height_pt, double png_scale,
+                          const std::string& pdf_title, const std::function<void(cairo_t*)>& draw) {
   std::string out;
   cairo_surface_t* surface = nullptr;
   switch (format) {
     case ImageFormat::Svg:
-      surface = cairo_svg_surface_create_for_stream(append_to_string, &out, style.width_pt, style.height_pt);
+      surface = cairo_svg_surface_create_for_stream(append_to_string, &out, width_pt, height_pt);
       break;
     case ImageFormat::Pdf:
-      surface = cairo_pdf_surface_create_for_stream(append_to_string, &out, style.width_pt, style.height_pt);
-      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE,
-                                     style.title.empty() ? "Hess-Lancaster chart" : style.title.c_str());
+      surface = cairo_pdf_surface_create_for_stream(append_to_string, &out, width_pt, height_pt);
+      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, pdf_title.c_str());
       cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "eyesim");
       break;
     case ImageFormat::Png:
-      surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(style.width_pt * style.png_scale),
-                                           static_cast<int>(style.height_pt * style.png_scale));
+      surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width_pt * png_scale),
+                                           static_cast<int>(height_pt * png_scale));
       break;
   }
   cairo_t* cr = cairo_create(surface);
-  if (format == ImageFormat::Png) cairo_scale(cr, style.png_scale, style.png_scale);
-  draw_hess_charts(cr, charts, style);
+  if (format == ImageFormat::Png) cairo_scale(cr, png_scale, png_scale);
+  draw(cr);
   cairo_show_page(cr);
   const cairo_status_t status = cairo_status(cr);
   cairo_destroy(cr);
@@ -269,6 +269,13 @@ std::string render_hess_charts(const std::vector<clinical::HessChart>& charts, c
   if (status != CAIRO_STATUS_SUCCESS || sstatus != CAIRO_STATUS_SUCCESS)
     throw std::runtime_error(std::string("cairo: ") + cairo_status_to_string(status != CAIRO_STATUS_SUCCESS ? status : sstatus));
   return out;
+}
+
+std::string render_hess_charts(const std::vector<clinical::HessChart>& charts, const HessChartStyle& style,
+                               ImageFormat format) {
+  return render_figure(format, style.width_pt, style.height_pt, style.png_scale,
+                       style.title.empty() ? "Hess-Lancaster chart" : style.title,
+                       [&](cairo_t* cr) { draw_hess_charts(cr, charts, style); });
 }
 
 }  // namespace eyesim::reports

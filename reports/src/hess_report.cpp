@@ -17,11 +17,6 @@ namespace {
 
 using units::rad_to_deg;
 
-cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
 std::string pct(double x) { return std::to_string(static_cast<int>(std::lround(100 * x))) + " %"; }
 std::string mm(double x) {
   char b[32];
@@ -168,7 +163,7 @@ std::string render_hess_report(const clinical::Patient& patient, const ReportOpt
   const auto charts = clinical::compute_hess(eyes, clinical::default_hess_targets());
   const clinical::HessReading reading = clinical::read_hess(charts, o.pd_units);
   std::string out;
-  cairo_surface_t* surface = cairo_pdf_surface_create_for_stream(append, &out, W, H);
+  cairo_surface_t* surface = cairo_pdf_surface_create_for_stream(append_to_string, &out, W, H);
   const std::string title = "Hess-Lancaster report: " + (patient.name.empty() ? patient.id : patient.name);
   cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, title.c_str());
   cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_AUTHOR, "eyesim");
@@ -257,7 +252,7 @@ std::string render_hess_report(const clinical::Patient& patient, const ReportOpt
       const auto &a = charts[1].points[i], &b = post[1].points[i];
       if (a.field != "inner" || !a.converged || !b.converged) continue;
       auto u = [&](double r) { return o.pd_units ? units::rad_to_pd(r) : rad_to_deg(r); };
-      draw_text(cr, M + (i % 3) * 170, yy, "(" + fmt(rad_to_deg(a.target.az), 0) + ", " + fmt(rad_to_deg(a.target.el), 0) +
+      draw_text(cr, M + static_cast<double>(i % 3) * 170, yy, "(" + fmt(rad_to_deg(a.target.az), 0) + ", " + fmt(rad_to_deg(a.target.el), 0) +
                                                "): HD " + fmt(u(b.hd) - u(a.hd), 1) + " VD " + fmt(u(b.vd) - u(a.vd), 1), 8);
       if (i % 3 == 2) yy += 12;
     }

@@ -308,7 +308,7 @@ TEST(Cli, HessChartFiles) {
     if (std::string(fmt) == "svg") EXPECT_EQ(h.rfind("<?xml", 0), 0u);
     if (std::string(fmt) == "png") EXPECT_EQ(h.substr(1, 3), "PNG");
   }
-  EXPECT_EQ(run("hess normal --format png -o /nonexistent/dir/c.png").code, 2);
+  EXPECT_EQ(run("hess normal --format png -o /nonexistent/dir/c.png").code, 1);  // the machine refused
   EXPECT_EQ(run("hess normal --format gif -o /tmp/x.gif").code, 2);
   EXPECT_EQ(run("hess normal --format svg").code, 2);
 }
@@ -382,7 +382,39 @@ TEST(Cli, SimulateFormatsAndFiles) {
   // Seeded noise is reproducible.
   EXPECT_EQ(run("simulate --hold 5,5 --noise 0.01 --seed 3 --duration 0.05").out,
             run("simulate --hold 5,5 --noise 0.01 --seed 3 --duration 0.05").out);
-  EXPECT_EQ(run("simulate --hold 0,0 -o /nonexistent/dir/x.csv --duration 0.01").code, 2);
+  EXPECT_EQ(run("simulate --hold 0,0 -o /nonexistent/dir/x.csv --duration 0.01").code, 1);
+}
+
+std::string file_head(const std::string& path, size_t n) {
+  std::string h(n, '\0');
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return "";
+  h.resize(std::fread(h.data(), 1, n, f));
+  std::fclose(f);
+  return h;
+}
+
+TEST(Cli, PlotsOfSimulationsMetabolicMapAndMainSequence) {
+  const std::string base = ::testing::TempDir() + "plot_" + std::to_string(getpid());
+  CliRun r = run("simulate --saccade 10,0 --duration 0.2 --plot " + base + ".png -o " + base + ".csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(file_head(base + ".png", 4).substr(1), "PNG");
+  EXPECT_EQ(file_head(base + ".csv", 6), "time_s");
+  r = run("metabolic-map --grid 5 --plot " + base + ".svg");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(file_head(base + ".svg", 5), "<?xml");
+  r = run("validate --main-sequence-plot " + base + ".pdf");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(file_head(base + ".pdf", 4), "%PDF");
+  for (const char* ext : {".png", ".csv", ".svg", ".pdf"}) std::remove((base + ext).c_str());
+  // A bad --plot name is refused before any work, and nothing is written.
+  r = run("metabolic-map --grid 5 --plot " + base + ".jpeg");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--plot"), std::string::npos) << r.err;
+  EXPECT_EQ(file_head(base + ".jpeg", 1), "");
+  const CliRun w = run("validate --main-sequence-plot /nonexistent/dir/ms.svg");
+  EXPECT_EQ(w.code, 1);  // an unwritable path is a failure of the machine, not bad input (issue #6)
+  EXPECT_NE(w.err.find("/nonexistent/dir/ms.svg"), std::string::npos) << w.err;
 }
 
 class SimulateBadInput : public ::testing::TestWithParam<BadArgs> {};
@@ -392,7 +424,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadArgs{"--saccade 90,0", "within"}, BadArgs{"--hold 0,0 --eyes three", "--eyes"},
                       BadArgs{"--hold 0,0 --format xls", "--format"}, BadArgs{"--sequence fig7", "--sequence"},
                       BadArgs{"--hold 0,0 --rate 0", "--rate"}, BadArgs{"--hold 0,0 --integrator euler", "--integrator"},
-                      BadArgs{"--steps /nonexistent.json", "--steps"}),
+                      BadArgs{"--steps /nonexistent.json", "--steps"},
+                      BadArgs{"--hold 0,0 --duration 0.01 --plot run.gif", "--plot"}),
     [](const auto& info) { return "case" + std::to_string(info.index); });
 
 TEST_P(SimulateBadInput, ExitsTwoAndNamesTheArgument) {

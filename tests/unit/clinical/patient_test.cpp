@@ -54,13 +54,13 @@ TEST(Patient, SaveIsAtomicAndRoundTrips) {
   try {
     save_patient_file(blocked, p);
     FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where(), blocked);
+  } catch (const WriteError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(blocked + ": ", 0), 0u) << e.what();
   }
   struct stat st;
   EXPECT_EQ(::stat((blocked + "/x").c_str(), &st), 0) << "the existing directory is untouched";
   EXPECT_NE(::stat((blocked + ".tmp." + std::to_string(getpid())).c_str(), &st), 0);
-  EXPECT_THROW(save_patient_file(dir + "/no/such/dir/p.json", p), InputError);
+  EXPECT_THROW(save_patient_file(dir + "/no/such/dir/p.json", p), WriteError);
 }
 
 struct Bad {

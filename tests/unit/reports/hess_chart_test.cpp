@@ -9,31 +9,14 @@
 #include <cstring>
 
 #include "eyesim/engine/units.hpp"
+#include "png_pixels.hpp"
 
 namespace eyesim::reports {
 namespace {
 
-struct Reader {
-  const std::string& data;
-  size_t pos = 0;
-};
-cairo_status_t read_png(void* closure, unsigned char* out, unsigned int length) {
-  auto* r = static_cast<Reader*>(closure);
-  if (r->pos + length > r->data.size()) return CAIRO_STATUS_READ_ERROR;
-  std::memcpy(out, r->data.data() + r->pos, length);
-  r->pos += length;
-  return CAIRO_STATUS_SUCCESS;
-}
-
-struct Rgb {
-  int r, g, b;
-};
-Rgb pixel(cairo_surface_t* s, double x, double y) {
-  const int stride = cairo_image_surface_get_stride(s);
-  const unsigned char* d = cairo_image_surface_get_data(s);
-  const unsigned char* p = d + static_cast<int>(y) * stride + 4 * static_cast<int>(x);
-  return {p[2], p[1], p[0]};  // ARGB32, little endian: B G R A
-}
+using testing::PngImage;
+using testing::Rgb;
+Rgb pixel(const PngImage& img, double x, double y) { return img.at(x, y); }
 
 std::vector<clinical::HessChart> vi_charts() {
   return clinical::compute_hess(clinical::build_patient_eyes(clinical::load_patient("r-vi-palsy"), ""),
@@ -44,10 +27,8 @@ TEST(HessChart, RedPointsAreWhereTheNumbersSay) {
   const auto charts = vi_charts();
   HessChartStyle style;
   const std::string png = render_hess_charts(charts, style, ImageFormat::Png);
-  Reader reader{png};
-  cairo_surface_t* img = cairo_image_surface_create_from_png_stream(read_png, &reader);
-  ASSERT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
-  cairo_surface_flush(img);
+  const PngImage img(png);
+  ASSERT_EQ(img.status(), CAIRO_STATUS_SUCCESS);
   for (const auto& chart : charts) {
     const int panel = chart.plotted == Side::Left ? 0 : 1;
     for (size_t i : {size_t{4}, size_t{5}}) {  // primary position and 15° right gaze
@@ -67,7 +48,6 @@ TEST(HessChart, RedPointsAreWhereTheNumbersSay) {
     EXPECT_GT(c.b, 180);
     EXPECT_LT(c.r, 90);
   }
-  cairo_surface_destroy(img);
 }
 
 TEST(HessChart, SvgAndPdfAreWellFormed) {
@@ -95,9 +75,8 @@ TEST(HessChart, OverlayAndMeasuredPoints) {
   ASSERT_EQ(style.measured.size(), 1u);
   EXPECT_EQ(style.measured[0].plotted, Side::Right);
   const std::string png = render_hess_charts(pre, style, ImageFormat::Png);
-  Reader reader{png};
-  cairo_surface_t* img = cairo_image_surface_create_from_png_stream(read_png, &reader);
-  ASSERT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
+  const PngImage img(png);
+  ASSERT_EQ(img.status(), CAIRO_STATUS_SUCCESS);
   const Point2 g = hess_chart_position(pre, style, 1, 7, 22);
   const Rgb green = pixel(img, g.x, g.y);
   EXPECT_GT(green.g, 120);
@@ -112,7 +91,6 @@ TEST(HessChart, OverlayAndMeasuredPoints) {
     orange |= c.r > 200 && c.g > 100 && c.g < 190 && c.b < 80;
   }
   EXPECT_TRUE(orange);
-  cairo_surface_destroy(img);
 }
 
 // Points far outside ±35° (a large deviation) widen the axes instead of being clipped.

@@ -96,7 +96,7 @@ std::vector<std::string> builtin_patient_ids();
 /// Canonical JSON text of a patient (stable key order; parse(to_json(p)) == p).
 std::string patient_to_json(const Patient& p);
 /// Writes atomically: a temporary file in the same directory, fsync, rename. On failure throws
-/// InputError(path, reason) and leaves any existing file untouched.
+/// WriteError("<path>: <reason>") and leaves any existing file untouched.
 void save_patient_file(const std::string& path, const Patient& p);
 
 /// The surgeries of `side` in `scenario` ("" or "pre-op" = none added). Throws InputError

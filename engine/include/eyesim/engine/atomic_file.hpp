@@ -1,7 +1,7 @@
 #pragma once
 /// Writes of user data are atomic (a temporary file in the same directory, fsync, rename): a
 /// reader sees the old file or the new one, never half of one, and a failed write leaves the
-/// target untouched. Throws InputError(path, reason) on failure.
+/// target untouched. Throws WriteError("<path>: <reason>") on failure (exit code 1 in the CLI).
 #include <string>
 
 namespace eyesim {

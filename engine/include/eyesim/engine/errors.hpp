@@ -23,6 +23,14 @@ class InputError : public std::runtime_error {
   std::string reason_;
 };
 
+/// A file could not be written (unwritable directory, full disk). Not bad input: the request was
+/// valid and the machine refused it, so the CLI exits 1 and a server answers 500. The message
+/// starts with the path.
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A non-finite number about to leave the engine. Thrown by require_finite(); it means a bug or an
 /// unguarded solver failure, and must never be turned into a chart or report.
 class NonFiniteError : public std::runtime_error {
