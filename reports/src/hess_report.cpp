@@ -157,7 +157,7 @@ std::vector<std::string> describe_eye(const clinical::EyeSpec& eye, const std::v
   return out;
 }
 
-std::string render_hess_report(const clinical::Patient& patient, const ReportOptions& o) {
+std::string render_hess_report(const clinical::Patient& patient, const ReportOptions& o, ReportChartPlacement* placement) {
   const double W = o.letter ? 612 : 595.28, H = o.letter ? 792 : 841.89, M = 40;
   const clinical::PatientEyes eyes = clinical::build_patient_eyes(patient, o.scenario);
   const auto charts = clinical::compute_hess(eyes, clinical::default_hess_targets());
@@ -201,6 +201,7 @@ std::string render_hess_report(const clinical::Patient& patient, const ReportOpt
   cs.label = eyes.scenario;
   cs.measured = measured_points(patient);
   const double k = (W - 2 * M) / cs.width_pt;
+  if (placement) *placement = {M, y, k, cs};
   cairo_save(cr);
   cairo_translate(cr, M, y);
   cairo_scale(cr, k, k);

@@ -9,10 +9,13 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <iterator>
 
 #include "eyesim/clinical/hess_reading.hpp"
 #include "eyesim/engine/units.hpp"
+#include "png_pixels.hpp"
 
 namespace eyesim::reports {
 namespace {
@@ -82,6 +85,81 @@ TEST(HessReport, PdfHasPagesNameReadingAndNumbers) {
   char hd[32];
   std::snprintf(hd, sizeof hd, "HD %+.1f", units::rad_to_pd(charts[1].points[4].hd));
   EXPECT_NE(text.find(hd), std::string::npos) << hd;
+}
+
+// Page 1 rasterised by poppler (not our own PNG path): the red point of two known targets is where
+// the chart's numbers put it.
+TEST(HessReport, RasterisedPageShowsRedPointsWhereTheNumbersSay) {
+  ReportOptions o;
+  o.date = "2026-12-12";
+  const clinical::Patient p = clinical::load_patient("r-vi-palsy");
+  ReportChartPlacement at;
+  const std::string pdf = write_temp(render_hess_report(p, o, &at), "raster");
+  const std::string png_base = pdf + "_page";
+  const double dpi = 144, px_per_pt = dpi / 72;
+  ASSERT_EQ(std::system(("pdftoppm -f 1 -l 1 -singlefile -r 144 -png " + pdf + " " + png_base).c_str()), 0);
+  std::ifstream in(png_base + ".png", std::ios::binary);
+  const std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(pdf.c_str());
+  std::remove((png_base + ".png").c_str());
+  const testing::PngImage img(png);
+  ASSERT_EQ(img.status(), CAIRO_STATUS_SUCCESS);
+  const auto charts = clinical::compute_hess(clinical::build_patient_eyes(p, ""), clinical::default_hess_targets());
+  for (const auto& chart : charts) {
+    const int panel = chart.plotted == Side::Left ? 0 : 1;
+    for (size_t i : {size_t{4}, size_t{5}}) {  // primary position and 15° right gaze
+      const auto& g = chart.points[i].following_eye.gaze;
+      const Point2 q = hess_chart_position(charts, at.chart_style, panel, units::rad_to_deg(g.az), units::rad_to_deg(g.el));
+      const testing::Rgb c = img.at((at.x_pt + at.scale * q.x) * px_per_pt, (at.y_pt + at.scale * q.y) * px_per_pt);
+      EXPECT_GT(c.r, 170) << "panel " << panel << " point " << i;
+      EXPECT_LT(c.g, 100);
+      EXPECT_LT(c.b, 100);
+    }
+  }
+}
+
+// The SVG chart parses as XML and has one red marker per plotted point and one blue marker per
+// target (each plus the legend's), counted by their fill colours in cairo's SVG.
+TEST(HessChart, SvgParsesAndHasOneMarkerPerTarget) {
+  const auto charts = clinical::compute_hess(clinical::build_patient_eyes(clinical::load_patient("r-vi-palsy"), ""),
+                                             clinical::default_hess_targets());
+  const std::string svg = render_hess_charts(charts, {}, ImageFormat::Svg);
+  const std::string path = write_temp(svg, "chart_svg");
+  EXPECT_EQ(std::system(("xmllint --noout " + path).c_str()), 0) << "xmllint rejected the SVG";
+  std::remove(path.c_str());
+  auto count = [&](const std::string& needle) {
+    size_t n = 0;
+    for (size_t k = svg.find(needle); k != std::string::npos; k = svg.find(needle, k + 1)) ++n;
+    return n;
+  };
+  size_t targets = 0, plotted = 0;
+  for (const auto& c : charts) {
+    targets += c.points.size();
+    for (const auto& pt : c.points) plotted += pt.converged ? 1 : 0;
+  }
+  EXPECT_EQ(count("fill:rgb(85%,10%,10%)"), plotted + 1);
+  EXPECT_EQ(count("fill:rgb(10%,30%,90%)"), targets + 1);
+}
+
+// Every nine-position entry of both squint-angle tables is printed as the library computes it.
+TEST(HessReport, EveryTableEntryIsPrinted) {
+  ReportOptions o;
+  o.date = "2026-12-12";
+  const clinical::Patient p = clinical::load_patient("l-iv-palsy");
+  const std::string path = write_temp(render_hess_report(p, o), "table");
+  const std::string text = shell("pdftotext -f 1 -l 1 -raw " + path + " -");
+  std::remove(path.c_str());
+  const auto charts = clinical::compute_hess(clinical::build_patient_eyes(p, ""), clinical::default_hess_targets());
+  int checked = 0;
+  for (const auto& c : charts)
+    for (const auto& pt : c.points) {
+      if (pt.field != "inner" || !pt.converged) continue;
+      char entry[64];
+      std::snprintf(entry, sizeof entry, "HD %+.1f VD %+.1f", units::rad_to_pd(pt.hd), units::rad_to_pd(pt.vd));
+      EXPECT_NE(text.find(entry), std::string::npos) << entry;
+      ++checked;
+    }
+  EXPECT_EQ(checked, 18);
 }
 
 TEST(HessReport, LetterPaperAndUnknownScenario) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "eyesim/clinical/hess.hpp"
+#include "eyesim/reports/hess_chart.hpp"
 
 namespace eyesim::reports {
 
@@ -19,9 +20,18 @@ struct ReportOptions {
   std::optional<std::string> compare_with;  ///< a second scenario for the comparison page
 };
 
-/// Computes the charts it needs and returns the PDF bytes. Throws InputError for an unknown
-/// scenario, std::runtime_error if cairo fails.
-std::string render_hess_report(const clinical::Patient& patient, const ReportOptions& options);
+/// Where page 1 put its Hess charts: the chart drawing (style `chart_style`, see
+/// hess_chart_position) is scaled by `scale` and its top-left corner sits at (x_pt, y_pt) from
+/// the page's top left. Lets a test find a plotted point on the rasterised page.
+struct ReportChartPlacement {
+  double x_pt = 0, y_pt = 0, scale = 1;
+  HessChartStyle chart_style;
+};
+
+/// Computes the charts it needs and returns the PDF bytes; fills `placement` if given. Throws
+/// InputError for an unknown scenario, std::runtime_error if cairo fails.
+std::string render_hess_report(const clinical::Patient& patient, const ReportOptions& options,
+                               ReportChartPlacement* placement = nullptr);
 
 /// The disorders and surgeries of one eye in clinical words, e.g. "VI nerve palsy, 50 %".
 std::vector<std::string> describe_eye(const clinical::EyeSpec& eye, const std::vector<clinical::Surgery>& planned);
