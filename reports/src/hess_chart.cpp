@@ -19,6 +19,13 @@ cairo_status_t append_to_string(void* closure, const unsigned char* data, unsign
   return CAIRO_STATUS_SUCCESS;
 }
 
+std::string signed_fixed(double x, int decimals) {
+  if (std::abs(x) < 0.5 * std::pow(10.0, -decimals)) x = 0;
+  char b[32];
+  std::snprintf(b, sizeof b, "%+.*f", decimals, x);
+  return b;
+}
+
 namespace {
 
 using units::rad_to_deg;
@@ -174,10 +181,8 @@ void draw_hess_charts(cairo_t* cr, const std::vector<clinical::HessChart>& chart
           cairo_fill(cr);
         }
         if (!labels) continue;
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%+.1f%s", rad_to_deg(p.torsion), p.reachable ? "" : "*");
         cairo_set_source_rgb(cr, 0.55 * r, 0.55 * g, 0.55 * b);
-        text(cr, q.x + 5, q.y - 4, buf, 7);
+        text(cr, q.x + 5, q.y - 4, signed_fixed(rad_to_deg(p.torsion), 1) + (p.reachable ? "" : "*"), 7);
       }
     };
     plot_set(*chart, 0.85, 0.1, 0.1, false, s.overlay.empty());

@@ -38,11 +38,7 @@ std::string surgery_words(const clinical::Surgery& s) {
   return muscle_words(s.muscle) + " " + s.type + " " + mm(s.mm);
 }
 
-std::string fmt(double x, int decimals) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%+.*f", decimals, x);
-  return b;
-}
+std::string fmt(double x, int decimals) { return signed_fixed(x, decimals); }
 
 std::string today() {
   const std::time_t t = std::time(nullptr);

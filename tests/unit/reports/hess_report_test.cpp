@@ -154,12 +154,15 @@ TEST(HessReport, EveryTableEntryIsPrinted) {
   for (const auto& c : charts)
     for (const auto& pt : c.points) {
       if (pt.field != "inner" || !pt.converged) continue;
+      // Values that round to zero are printed "+0.0" (no negative zero on a clinical form).
+      auto one = [](double x) { return std::abs(x) < 0.05 ? 0.0 : x; };
       char entry[64];
-      std::snprintf(entry, sizeof entry, "HD %+.1f VD %+.1f", units::rad_to_pd(pt.hd), units::rad_to_pd(pt.vd));
+      std::snprintf(entry, sizeof entry, "HD %+.1f VD %+.1f", one(units::rad_to_pd(pt.hd)), one(units::rad_to_pd(pt.vd)));
       EXPECT_NE(text.find(entry), std::string::npos) << entry;
       ++checked;
     }
   EXPECT_EQ(checked, 18);
+  EXPECT_EQ(text.find("-0.0"), std::string::npos) << "negative zero printed";
 }
 
 TEST(HessReport, LetterPaperAndUnknownScenario) {
