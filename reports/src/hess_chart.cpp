@@ -182,7 +182,11 @@ void draw_hess_charts(cairo_t* cr, const std::vector<clinical::HessChart>& chart
         }
         if (!labels) continue;
         cairo_set_source_rgb(cr, 0.55 * r, 0.55 * g, 0.55 * b);
-        text(cr, q.x + 5, q.y - 4, signed_fixed(rad_to_deg(p.torsion), 1) + (p.reachable ? "" : "*"), 7);
+        // Torsion to the upper right of the point; near the panel's right edge (large deviations
+        // plot beyond 30°) centred below it instead, so that the number never crosses the frame.
+        const bool below = q.x + 30 > x0 + size;
+        text(cr, below ? q.x : q.x + 5, below ? q.y + 12 : q.y - 4,
+             signed_fixed(rad_to_deg(p.torsion), 1) + (p.reachable ? "" : "*"), 7, false, below ? 0.5 : 0.0);
       }
     };
     plot_set(*chart, 0.85, 0.1, 0.1, false, s.overlay.empty());
