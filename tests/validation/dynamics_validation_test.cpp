@@ -68,5 +68,28 @@ TEST(DynamicsValidation, PlantTimeConstant) {
   EXPECT_NEAR(t63, 0.2, 0.02);
 }
 
+// The seed's plant reaches 900-1000 °/s at most; the issue asks that no input exceed ~1000 °/s. The
+// hardest inputs: a full-range bang from one rectus to its antagonist (horizontal and vertical), the
+// other muscles at 0.05, starting settled at the first extreme.
+TEST(DynamicsValidation, NoInputExceedsTheSeedsSpeedLimit) {
+  struct Bang {
+    Muscle from, to;
+  };
+  for (const Bang b : {Bang{Muscle::MR, Muscle::LR}, Bang{Muscle::LR, Muscle::MR}, Bang{Muscle::IR, Muscle::SR},
+                       Bang{Muscle::SR, Muscle::IR}}) {
+    const ExcitationFunction u = [b](double t, MuscleActivations& r, MuscleActivations& l) {
+      for (Muscle m : kAllMuscles) r[m] = l[m] = 0.05;
+      r[t < 0.01 ? b.from : b.to] = l[t < 0.01 ? b.from : b.to] = 1.0;
+    };
+    SimulationOptions o;
+    o.simulate_left = false;
+    const auto traj = simulate(model().right, model().left, u, 0.2, 5000, o);
+    double peak = 0;
+    for (const auto& s : traj) peak = std::max(peak, rad_to_deg(s.right.w_OE_O.norm()));
+    EXPECT_LT(peak, 1000) << muscle_name(b.from) << " -> " << muscle_name(b.to);
+    EXPECT_GT(peak, 200) << "the bang must move the eye fast (" << muscle_name(b.to) << ")";
+  }
+}
+
 }  // namespace
 }  // namespace eyesim
