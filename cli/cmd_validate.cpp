@@ -1,10 +1,10 @@
 // eyesim validate: the validation table (quantity, ours, published, source, tolerance, pass).
 #include <cstdio>
-#include <map>
 
 #include "commands.hpp"
 #include "eyesim/clinical/validation.hpp"
 #include "eyesim/engine/atomic_file.hpp"
+#include "eyesim/engine/main_sequence.hpp"
 #include "eyesim/engine/validation.hpp"
 #include "eyesim/reports/plots.hpp"
 #include "output.hpp"
@@ -16,8 +16,8 @@ constexpr const char* kHelp = R"(Usage: eyesim validate [--model NAME|FILE] [--j
 
 Runs every validation check that exists and prints one row per check: the quantity, our
 value, the reference value with its source, the tolerance and pass/fail.
---main-sequence-plot FILE draws the saccade rows (peak velocity and duration against amplitude)
-over the human normative band; the extension picks SVG, PNG or PDF.
+--main-sequence-plot FILE simulates 5, 10, 15, 20 and 30 deg saccades and draws their peak
+velocity and duration against amplitude over the human normative band; the extension picks SVG, PNG or PDF.
 Exit codes: 0 all pass, 1 at least one fails, 2 bad input.
 )";
 
@@ -41,17 +41,10 @@ int run_validate(const Argv& argv) {
     rows.insert(rows.end(), clinical.begin(), clinical.end());
   }
   if (plot_path) {
-    // The saccade rows carry their amplitude in the id: saccade.peak_velocity.5, saccade.duration.5.
-    std::map<double, reports::MainSequencePoint> by_amplitude;
-    for (const ValidationRow& r : rows)
-      for (const std::string prefix : {"saccade.peak_velocity.", "saccade.duration."})
-        if (r.id.rfind(prefix, 0) == 0) {
-          const double a = std::stod(r.id.substr(prefix.size()));
-          auto& p = by_amplitude.try_emplace(a, reports::MainSequencePoint{a, 0, 0}).first->second;
-          (prefix == "saccade.duration." ? p.duration_ms : p.peak_velocity_dps) = r.ours;
-        }
+    std::fprintf(stderr, "validate: simulating the main sequence for the plot...\n");
     std::vector<reports::MainSequencePoint> points;
-    for (const auto& [a, p] : by_amplitude) points.push_back(p);
+    for (const SaccadeMetrics& m : compute_main_sequence(model, {5, 10, 15, 20, 30}))
+      points.push_back({m.amplitude_deg, m.peak_velocity_dps, m.duration_ms});
     reports::PlotStyle style;
     style.title = "Saccade main sequence, right eye, model " + model.name;
     write_file_atomically(*plot_path, reports::render_main_sequence_plot(points, style, plot_format.value()));

@@ -24,6 +24,7 @@ add_library(eyesim_engine
   src/plant_torque.cpp
   src/dynamics.cpp
   src/excitation.cpp
+  src/main_sequence.cpp
   src/simbody_plant.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   ${EMBEDDED_MODELS_CPP})

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(engine_unit_tests
   unit/engine/atomic_file_test.cpp
   unit/engine/frames_test.cpp
+  unit/engine/main_sequence_test.cpp
   unit/engine/curves_test.cpp
   unit/engine/muscle_test.cpp
   unit/engine/muscle_path_test.cpp

@@ -6,6 +6,7 @@
 
 #include "eyesim/engine/excitation.hpp"
 #include "eyesim/engine/innervation.hpp"
+#include "eyesim/engine/main_sequence.hpp"
 #include "eyesim/engine/muscle_path.hpp"
 #include "eyesim/engine/statics.hpp"
 #include "eyesim/engine/orbital_tissue.hpp"
@@ -135,40 +136,34 @@ void add_innervation_rows(const OculomotorModel& model, std::vector<ValidationRo
   }
 }
 
-// Saccade main sequence (horizontal, right eye, from primary position): peak velocity and duration
-// (speed above 20 °/s) of pulse–step saccades whose pulse width is solved to land on target.
+// Saccade main sequence (horizontal, right eye, from primary position; main_sequence.hpp): peak
+// velocity against the normative values at 5/15/30° and duration against 2.2·A + 21 ms at
+// 5/10/15/20/30°.
 void add_dynamics_rows(const OculomotorModel& model, std::vector<ValidationRow>& rows) {
-  InnervationOptions law;
-  law.objective = InnervationObjective::Tonic;
   struct Human {
-    double amplitude, peak, sd;
+    double amplitude, peak, sd;  // peak 0: no normative peak velocity at this amplitude
   };
-  for (const Human h : {Human{5, 213, 29}, Human{15, 352, 50}, Human{30, 455, 67}}) {
-    PulseStep p;
-    p.to = GazeDirection{units::deg_to_rad(h.amplitude), 0};
-    p.pulse_width = solve_pulse_width(model.right, p, law);
-    SimulationOptions o;
-    o.simulate_left = false;
-    const auto traj = simulate(model.right, model.left, make_pulse_step(model.right, model.left, p, law), 0.4, 2000, o);
-    double peak = 0, t_on = -1, t_off = -1;
-    for (const auto& s : traj) peak = std::max(peak, units::rad_to_deg(s.right.w_OE_O.norm()));
-    for (const auto& s : traj) {
-      const double v = units::rad_to_deg(s.right.w_OE_O.norm());
-      if (t_on < 0 && v > 20) t_on = s.time;
-      if (t_on >= 0 && t_off < 0 && s.time > t_on + 0.002 && v < 20) t_off = s.time;
-    }
+  const std::vector<Human> human{{5, 213, 29}, {10, 0, 0}, {15, 352, 50}, {20, 0, 0}, {30, 455, 67}};
+  std::vector<double> amplitudes;
+  for (const Human& h : human) amplitudes.push_back(h.amplitude);
+  const std::vector<SaccadeMetrics> ms = compute_main_sequence(model, amplitudes);
+  const char* why = "the pulse is saturated (agonist at full activation, antagonist off), so peak velocity is "
+                    "bounded by the seed's muscle forces (LR F_max 70 g; UPAT uses 150 g) against a plant whose "
+                    "viscosity gives Robinson's 0.2 s time constant; docs/validation.md";
+  for (size_t k = 0; k < human.size(); ++k) {
+    const Human& h = human[k];
     const std::string a = std::to_string(static_cast<int>(h.amplitude));
-    const char* why = "the pulse is saturated (agonist at full activation, antagonist off), so peak velocity is "
-                      "bounded by the seed's muscle forces (LR F_max 70 g; UPAT uses 150 g) against a plant whose "
-                      "viscosity gives Robinson's 0.2 s time constant; docs/validation.md";
-    ValidationRow pv = row("saccade.peak_velocity." + a, a + " deg saccade: peak velocity", "deg/s", peak, h.peak, h.sd,
-                           "human main sequence (infrared VOG; issue #4): 213/352/455 deg/s +- SD at 5/15/30 deg",
-                           "one SD of the normative values");
-    if (!pv.pass) pv.limitation = true, pv.note = why;
-    rows.push_back(pv);
+    if (h.peak > 0) {
+      ValidationRow pv = row("saccade.peak_velocity." + a, a + " deg saccade: peak velocity", "deg/s",
+                             ms[k].peak_velocity_dps, h.peak, h.sd,
+                             "human main sequence (infrared VOG; issue #4): 213/352/455 deg/s +- SD at 5/15/30 deg",
+                             "one SD of the normative values");
+      if (!pv.pass) pv.limitation = true, pv.note = why;
+      rows.push_back(pv);
+    }
     const double human_duration = 2.2 * h.amplitude + 21;
     ValidationRow du = row("saccade.duration." + a, a + " deg saccade: duration (speed > 20 deg/s)", "ms",
-                           (t_off - t_on) * 1e3, human_duration, 0.2 * human_duration,
+                           ms[k].duration_ms, human_duration, 0.2 * human_duration,
                            "human main sequence: duration ~ 2.2*A + 21 ms", "+-20 %");
     if (!du.pass) du.limitation = true, du.note = why;
     rows.push_back(du);

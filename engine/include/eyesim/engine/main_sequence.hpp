@@ -1,0 +1,23 @@
+#pragma once
+/// The saccade main sequence of a model (issue #4): horizontal pulse–step saccades of the right eye
+/// from primary position, pulse width solved to land on target (solve_pulse_width), simulated on
+/// Simbody at 2 kHz for 0.4 s. Used by `eyesim validate` (rows saccade.*) and its main-sequence plot.
+#include <vector>
+
+#include "eyesim/engine/eye_model.hpp"
+#include "eyesim/engine/innervation.hpp"
+
+namespace eyesim {
+
+struct SaccadeMetrics {
+  double amplitude_deg = 0;      ///< commanded, + towards the right eye's abduction (gaze az)
+  double peak_velocity_dps = 0;  ///< peak angular speed |ω| [°/s]
+  double duration_ms = 0;        ///< time with speed above 20 °/s [ms]
+  double landing_error_deg = 0;  ///< gaze az at 0.4 s minus the target [°]
+};
+
+/// One saccade per amplitude [deg] (each in (0, 40]); the law is the clinic's (tonic) by default.
+/// Throws InputError("amplitude_deg") outside (0, 40]. Cost: ~0.1-0.3 s per amplitude.
+std::vector<SaccadeMetrics> compute_main_sequence(const OculomotorModel& model, const std::vector<double>& amplitudes_deg);
+
+}  // namespace eyesim
