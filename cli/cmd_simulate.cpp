@@ -18,8 +18,8 @@ namespace {
 using units::deg_to_rad;
 using units::rad_to_deg;
 
-constexpr const char* kHelp = R"(Usage: eyesim simulate (--saccade AZ,EL | --steps FILE | --sequence fig8|fig9 | --hold AZ,EL |
-                        --firing-rate FILE)
+constexpr const char* kHelp = R"(Usage: eyesim simulate (--saccade AZ,EL | --pursuit AZ,EL | --steps FILE | --sequence fig8|fig9 |
+                        --hold AZ,EL | --firing-rate FILE) [--speed DPS]
                        [--from AZ,EL] [--eyes both|right|left] [--duration S] [--rate HZ]
                        [--noise SIGMA] [--noise-cutoff HZ] [--seed N] [--accuracy A]
                        [--integrator cpodes|rkm|see2] [--model NAME|FILE]
@@ -31,6 +31,8 @@ settled at the first command.
 
   --saccade AZ,EL   pulse-step saccade from --from (default 0,0) at t = 10 ms; the pulse
                     width is solved so that the eye lands on the target (docs/model.md)
+  --pursuit AZ,EL   smooth pursuit: the gaze command moves from --from (default 0,0) to AZ,EL at
+                    --speed DPS (default 20 deg/s, 1..100), starting at t = 50 ms
   --steps FILE      JSON [{"t": s, "az": deg, "el": deg, "ramp": false}, ...]: steps, or ramps
                     (smooth pursuit) from the previous keyframe when "ramp" is true
   --sequence S      the OpenEyeSim paper's sequences: fig8 (steps [0,0], [12,6], [-18,-6],
@@ -103,10 +105,12 @@ double positive_option(const Args& args, const std::string& name, double fallbac
 }
 
 std::string describe_input(const Args& args) {
-  for (const char* o : {"--saccade", "--steps", "--sequence", "--hold", "--firing-rate"})
+  for (const char* o : {"--saccade", "--pursuit", "--speed", "--steps", "--sequence", "--hold", "--firing-rate"})
     if (const auto v = args.value(o)) {
       std::string d = std::string(o) + " " + *v;
-      if (std::string(o) == "--saccade") d = "--from " + args.value_or("--from", "0,0") + " " + d;
+      if (std::string(o) == "--saccade" || std::string(o) == "--pursuit")
+        d = "--from " + args.value_or("--from", "0,0") + " " + d;
+      if (std::string(o) == "--pursuit") d += " --speed " + args.value_or("--speed", "20");
       if (args.value("--noise")) d += " --noise " + *args.value("--noise");
       return d;
     }
@@ -117,7 +121,7 @@ std::string describe_input(const Args& args) {
 
 int run_simulate(const Argv& argv) {
   const Args args(argv,
-                  {"--saccade", "--steps", "--sequence", "--hold", "--firing-rate", "--distance", "--from", "--eyes", "--duration", "--rate", "--noise",
+                  {"--saccade", "--pursuit", "--speed", "--steps", "--sequence", "--hold", "--firing-rate", "--distance", "--from", "--eyes", "--duration", "--rate", "--noise",
                    "--noise-cutoff", "--seed", "--accuracy", "--integrator", "--model", "--format", "-o", "--plot"},
                   {});
   if (args.flag("--help")) {
@@ -125,10 +129,10 @@ int run_simulate(const Argv& argv) {
     return 0;
   }
   if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
-  const int inputs = !!args.value("--saccade") + !!args.value("--steps") + !!args.value("--sequence") +
+  const int inputs = !!args.value("--saccade") + !!args.value("--pursuit") + !!args.value("--steps") + !!args.value("--sequence") +
                      !!args.value("--hold") + !!args.value("--firing-rate");
   if (inputs != 1)
-    throw InputError("--saccade", "give exactly one of --saccade, --steps, --sequence, --hold, --firing-rate");
+    throw InputError("--saccade", "give exactly one of --saccade, --pursuit, --steps, --sequence, --hold, --firing-rate");
   const std::string format = args.value_or("--format", "csv");
   if (format != "csv" && format != "json" && format != "sto") throw InputError("--format", "must be csv, json or sto");
   std::optional<reports::ImageFormat> plot_format;
@@ -165,7 +169,22 @@ int run_simulate(const Argv& argv) {
     duration = profile.time.back();
   } else {
     std::vector<GazeKeyframe> keys;
-    if (args.value("--steps")) keys = read_steps(*args.value("--steps"));
+    if (args.value("--pursuit")) {
+      const GazeDirection from = gaze_option(args, "--from", "0,0"), to = gaze_option(args, "--pursuit", "");
+      const double speed = positive_option(args, "--speed", 20, 1, 100);
+      const double angle = rad_to_deg(std::hypot(to.az - from.az, to.el - from.el));
+      if (angle < 0.1) throw InputError("--pursuit", "the target must differ from --from by at least 0.1 degree");
+      // Robinson's position + velocity command: a plant with time constant T follows a ramp θ(t)
+      // without lag when commanded θ(t) + T·θ̇, so the command leads the target by T·speed during
+      // the ramp and steps back to the target when it stops (docs/model.md, Dynamics inputs).
+      const double T = 0.2, t1 = 0.05 + angle / speed;
+      const GazeDirection lead{(to.az - from.az) / deg_to_rad(angle) * deg_to_rad(T * speed),
+                               (to.el - from.el) / deg_to_rad(angle) * deg_to_rad(T * speed)};
+      const GazeDirection from_lead{from.az + lead.az, from.el + lead.el}, to_lead{to.az + lead.az, to.el + lead.el};
+      if (std::abs(rad_to_deg(to_lead.az)) > 40 || std::abs(rad_to_deg(to_lead.el)) > 40)
+        throw InputError("--pursuit", "the pursuit command (target + 0.2 s x speed) must stay within ±40 degrees");
+      keys = {{0, from, false}, {0.05, from_lead, false}, {t1, to_lead, true}, {t1 + 1e-4, to, false}};
+    } else if (args.value("--steps")) keys = read_steps(*args.value("--steps"));
     else if (args.value("--sequence")) keys = seed_sequence(*args.value("--sequence"));
     else keys = {{0, gaze_option(args, "--hold", *args.value("--hold")), false}};
     const double distance = positive_option(args, "--distance", 0, 0, 100);

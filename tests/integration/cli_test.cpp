@@ -417,6 +417,25 @@ TEST(Cli, PlotsOfSimulationsMetabolicMapAndMainSequence) {
   EXPECT_NE(w.err.find("/nonexistent/dir/ms.svg"), std::string::npos) << w.err;
 }
 
+// Smooth pursuit at 20 °/s: after the onset the eye moves at about the target's speed (pursuit gain
+// ~1, the position + velocity command) and ends on the target; the right eye abducts (h < 0).
+TEST(Cli, SimulatePursuitTracksTheRamp) {
+  const auto j = nlohmann::json::parse(run("simulate --pursuit 10,0 --speed 20 --eyes right --rate 100 --format json").out);
+  const auto& cols = j["columns"];
+  const size_t h = std::find(cols.begin(), cols.end(), "right_h_deg") - cols.begin();
+  const size_t v = std::find(cols.begin(), cols.end(), "right_speed_dps") - cols.begin();
+  for (const auto& row : j["rows"]) {
+    const double t = row[0].get<double>();
+    if (t >= 0.15 && t <= 0.5) {
+      EXPECT_GT(row[v].get<double>(), 15) << t;
+      EXPECT_LT(row[v].get<double>(), 25) << t;
+      // The moving target is at -(t - 0.05) * 20 deg of h; the eye stays within 1 deg of it.
+      EXPECT_NEAR(row[h].get<double>(), -(t - 0.05) * 20, 1.0) << t;
+    }
+  }
+  EXPECT_NEAR(j["rows"].back()[h].get<double>(), -10, 0.5);
+}
+
 class SimulateBadInput : public ::testing::TestWithParam<BadArgs> {};
 INSTANTIATE_TEST_SUITE_P(
     Cases, SimulateBadInput,
@@ -425,7 +444,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadArgs{"--hold 0,0 --format xls", "--format"}, BadArgs{"--sequence fig7", "--sequence"},
                       BadArgs{"--hold 0,0 --rate 0", "--rate"}, BadArgs{"--hold 0,0 --integrator euler", "--integrator"},
                       BadArgs{"--steps /nonexistent.json", "--steps"},
-                      BadArgs{"--hold 0,0 --duration 0.01 --plot run.gif", "--plot"}),
+                      BadArgs{"--hold 0,0 --duration 0.01 --plot run.gif", "--plot"},
+                      BadArgs{"--pursuit 0,0", "--pursuit"}, BadArgs{"--pursuit 38,0 --speed 50", "--pursuit"},
+                      BadArgs{"--pursuit 10,0 --speed 500", "--speed"}),
     [](const auto& info) { return "case" + std::to_string(info.index); });
 
 TEST_P(SimulateBadInput, ExitsTwoAndNamesTheArgument) {
