@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "eyesim/clinical/patient.hpp"
+#include "eyesim/clinical/patient_eyes.hpp"
 #include "eyesim/engine/atomic_file.hpp"
 #include "eyesim/engine/excitation.hpp"
 #include "eyesim/engine/units.hpp"
@@ -22,7 +24,7 @@ constexpr const char* kHelp = R"(Usage: eyesim simulate (--saccade AZ,EL | --pur
                         --hold AZ,EL | --firing-rate FILE) [--speed DPS]
                        [--from AZ,EL] [--eyes both|right|left] [--duration S] [--rate HZ]
                        [--noise SIGMA] [--noise-cutoff HZ] [--seed N] [--accuracy A]
-                       [--integrator cpodes|rkm|see2] [--model NAME|FILE]
+                       [--integrator cpodes|rkm|see2] [--model NAME|FILE | --patient P [--scenario S]]
                        [--format csv|json|sto] [-o FILE] [--plot FILE.svg|png|pdf]
 
 Forward dynamics (Simbody) of the eyes under yoked gaze commands; each command's excitations
@@ -41,6 +43,9 @@ settled at the first command.
   --firing-rate F   the seed's protocol: CSV "time_s,rate_hz" of the right LR's motoneuron, turned
                     into activation by eq. 7, (rate - 200 Hz)/400 Hz; every other muscle at 0.05
                     (data/firing-rates/lr-13deg.csv and lr-22deg.csv ship with eyesim)
+  --patient P       move a patient's eyes (file or example id; --scenario adds a surgical plan):
+                    each eye gets the commands of its healthy reference routed through its palsy,
+                    Duane or INO innervation, as in the Hess procedure
   --distance M      fixation distance [m] for --hold/--steps targets (default: infinity)
   --noise SIGMA     add band-limited Gaussian activation noise of this std (e.g. 0.01)
   --noise-cutoff F  its low-pass corner (default 80 Hz); --seed N (default 1) makes it repeatable
@@ -122,7 +127,7 @@ std::string describe_input(const Args& args) {
 int run_simulate(const Argv& argv) {
   const Args args(argv,
                   {"--saccade", "--pursuit", "--speed", "--steps", "--sequence", "--hold", "--firing-rate", "--distance", "--from", "--eyes", "--duration", "--rate", "--noise",
-                   "--noise-cutoff", "--seed", "--accuracy", "--integrator", "--model", "--format", "-o", "--plot"},
+                   "--noise-cutoff", "--seed", "--accuracy", "--integrator", "--model", "--patient", "--scenario", "--format", "-o", "--plot"},
                   {});
   if (args.flag("--help")) {
     std::fputs(kHelp, stdout);
@@ -149,7 +154,16 @@ int run_simulate(const Argv& argv) {
   else if (integ == "see2") so.integrator = IntegratorKind::SemiExplicitEuler2;
   else throw InputError("--integrator", "must be rkm, cpodes or see2");
   const double rate = positive_option(args, "--rate", 1000, 1, 20000);
-  const OculomotorModel model = load_model_option(args);
+  // `model` generates the commands; the plant is `model` too, or with --patient the patient's eyes,
+  // driven by the commands of their healthy reference eyes routed through each eye's innervation
+  // map (Hering's law, as in the Hess procedure with a healthy eye's commands).
+  if (args.value("--patient") && args.value("--model")) throw InputError("--patient", "cannot be combined with --model");
+  if (args.value("--scenario") && !args.value("--patient")) throw InputError("--scenario", "needs --patient");
+  std::optional<clinical::PatientEyes> patient;
+  if (const auto p = args.value("--patient"))
+    patient = clinical::build_patient_eyes(clinical::load_patient(*p), args.value_or("--scenario", "pre-op"));
+  OculomotorModel model = patient ? patient->base : load_model_option(args);
+  if (patient) model.right = patient->right.reference, model.left = patient->left.reference;
   InnervationOptions law;
   law.objective = InnervationObjective::Tonic;
 
@@ -201,7 +215,13 @@ int run_simulate(const Argv& argv) {
     u = add_activation_noise(u, sigma, cutoff, static_cast<unsigned>(seed), duration);
   }
 
-  Simulation sim(model.right, model.left, u, so);
+  if (patient)
+    u = [base = std::move(u), &eyes = *patient](double t, MuscleActivations& r, MuscleActivations& l) {
+      base(t, r, l);
+      r = clinical::route_innervation(eyes.right, r);
+      l = clinical::route_innervation(eyes.left, l);
+    };
+  Simulation sim(patient ? patient->right.model : model.right, patient ? patient->left.model : model.left, u, so);
   std::vector<TrajectorySample> traj{sim.sample()};
   const int n = static_cast<int>(std::floor(duration * rate + 1e-9));
   for (int i = 1; i <= n; ++i) {
@@ -262,7 +282,8 @@ int run_simulate(const Argv& argv) {
   }
   if (plot_format) {
     reports::PlotStyle style;
-    style.title = "eyesim simulate " + describe_input(args) + " (model " + model.name + ")";
+    style.title = "eyesim simulate " + describe_input(args) +
+                  (patient ? " (patient " + *args.value("--patient") + ")" : " (model " + model.name + ")");
     write_file_atomically(*args.value("--plot"), reports::render_trajectory_plot(traj, so.simulate_right,
                                                                                so.simulate_left, style, *plot_format));
   }

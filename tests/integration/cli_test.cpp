@@ -436,6 +436,24 @@ TEST(Cli, SimulatePursuitTracksTheRamp) {
   EXPECT_NEAR(j["rows"].back()[h].get<double>(), -10, 0.5);
 }
 
+// One eye's model altered (issue #4): in a right VI palsy driven by healthy commands (Hering's law)
+// the right eye starts esotropic and abducts short of a 20° rightward saccade while the left eye
+// lands; a normal patient's eyes both land.
+TEST(Cli, SimulatePatientPalsiedEyeFallsShort) {
+  auto columns = [](const nlohmann::json& j, const char* name) {
+    return static_cast<size_t>(std::find(j["columns"].begin(), j["columns"].end(), name) - j["columns"].begin());
+  };
+  const auto vi = nlohmann::json::parse(run("simulate --patient r-vi-palsy --saccade 20,0 --duration 0.4 --rate 50 --format json").out);
+  const size_t rh = columns(vi, "right_h_deg"), lh = columns(vi, "left_h_deg");
+  EXPECT_GT(vi["rows"][0][rh].get<double>(), 3) << "esotropic right eye at primary (h + adduction)";
+  EXPECT_NEAR(vi["rows"][0][lh].get<double>(), 0, 0.1);
+  EXPECT_NEAR(vi["rows"].back()[lh].get<double>(), 20, 0.5) << "the healthy left eye adducts 20°";
+  EXPECT_GT(vi["rows"].back()[rh].get<double>(), -15) << "the paretic right eye abducts short of 20°";
+  const auto normal = nlohmann::json::parse(run("simulate --patient normal --saccade 20,0 --duration 0.4 --rate 50 --format json").out);
+  EXPECT_NEAR(normal["rows"].back()[columns(normal, "right_h_deg")].get<double>(), -20, 0.5);
+  EXPECT_NEAR(normal["rows"].back()[columns(normal, "left_h_deg")].get<double>(), 20, 0.5);
+}
+
 class SimulateBadInput : public ::testing::TestWithParam<BadArgs> {};
 INSTANTIATE_TEST_SUITE_P(
     Cases, SimulateBadInput,
@@ -446,7 +464,10 @@ INSTANTIATE_TEST_SUITE_P(
                       BadArgs{"--steps /nonexistent.json", "--steps"},
                       BadArgs{"--hold 0,0 --duration 0.01 --plot run.gif", "--plot"},
                       BadArgs{"--pursuit 0,0", "--pursuit"}, BadArgs{"--pursuit 38,0 --speed 50", "--pursuit"},
-                      BadArgs{"--pursuit 10,0 --speed 500", "--speed"}),
+                      BadArgs{"--pursuit 10,0 --speed 500", "--speed"},
+                      BadArgs{"--hold 0,0 --patient normal --model openeyesim-2016", "--patient"},
+                      BadArgs{"--hold 0,0 --scenario post-op", "--scenario"},
+                      BadArgs{"--hold 0,0 --patient no-such-patient", "no such example patient"}),
     [](const auto& info) { return "case" + std::to_string(info.index); });
 
 TEST_P(SimulateBadInput, ExitsTwoAndNamesTheArgument) {
