@@ -110,7 +110,7 @@ double positive_option(const Args& args, const std::string& name, double fallbac
 }
 
 std::string describe_input(const Args& args) {
-  for (const char* o : {"--saccade", "--pursuit", "--speed", "--steps", "--sequence", "--hold", "--firing-rate"})
+  for (const char* o : {"--saccade", "--pursuit", "--steps", "--sequence", "--hold", "--firing-rate"})
     if (const auto v = args.value(o)) {
       std::string d = std::string(o) + " " + *v;
       if (std::string(o) == "--saccade" || std::string(o) == "--pursuit")
@@ -138,6 +138,7 @@ int run_simulate(const Argv& argv) {
                      !!args.value("--hold") + !!args.value("--firing-rate");
   if (inputs != 1)
     throw InputError("--saccade", "give exactly one of --saccade, --pursuit, --steps, --sequence, --hold, --firing-rate");
+  if (args.value("--speed") && !args.value("--pursuit")) throw InputError("--speed", "needs --pursuit");
   const std::string format = args.value_or("--format", "csv");
   if (format != "csv" && format != "json" && format != "sto") throw InputError("--format", "must be csv, json or sto");
   std::optional<reports::ImageFormat> plot_format;
@@ -186,18 +187,7 @@ int run_simulate(const Argv& argv) {
     if (args.value("--pursuit")) {
       const GazeDirection from = gaze_option(args, "--from", "0,0"), to = gaze_option(args, "--pursuit", "");
       const double speed = positive_option(args, "--speed", 20, 1, 100);
-      const double angle = rad_to_deg(std::hypot(to.az - from.az, to.el - from.el));
-      if (angle < 0.1) throw InputError("--pursuit", "the target must differ from --from by at least 0.1 degree");
-      // Robinson's position + velocity command: a plant with time constant T follows a ramp θ(t)
-      // without lag when commanded θ(t) + T·θ̇, so the command leads the target by T·speed during
-      // the ramp and steps back to the target when it stops (docs/model.md, Dynamics inputs).
-      const double T = 0.2, t1 = 0.05 + angle / speed;
-      const GazeDirection lead{(to.az - from.az) / deg_to_rad(angle) * deg_to_rad(T * speed),
-                               (to.el - from.el) / deg_to_rad(angle) * deg_to_rad(T * speed)};
-      const GazeDirection from_lead{from.az + lead.az, from.el + lead.el}, to_lead{to.az + lead.az, to.el + lead.el};
-      if (std::abs(rad_to_deg(to_lead.az)) > 40 || std::abs(rad_to_deg(to_lead.el)) > 40)
-        throw InputError("--pursuit", "the pursuit command (target + 0.2 s x speed) must stay within ±40 degrees");
-      keys = {{0, from, false}, {0.05, from_lead, false}, {t1, to_lead, true}, {t1 + 1e-4, to, false}};
+      keys = make_pursuit_keyframes(from, to, deg_to_rad(speed));
     } else if (args.value("--steps")) keys = read_steps(*args.value("--steps"));
     else if (args.value("--sequence")) keys = seed_sequence(*args.value("--sequence"));
     else keys = {{0, gaze_option(args, "--hold", *args.value("--hold")), false}};

@@ -3,6 +3,7 @@ include(GoogleTest)
 # Unit tests of the engine, one file per engine source (tests/unit/engine/<name>_test.cpp).
 add_executable(engine_unit_tests
   unit/engine/atomic_file_test.cpp
+  unit/engine/excitation_test.cpp
   unit/engine/frames_test.cpp
   unit/engine/main_sequence_test.cpp
   unit/engine/curves_test.cpp

@@ -227,4 +227,19 @@ double solve_pulse_width(const EyeModel& eye, const PulseStep& saccade, const In
   return 0.5 * (lo + hi);
 }
 
+std::vector<GazeKeyframe> make_pursuit_keyframes(const GazeDirection& from, const GazeDirection& to, double speed,
+                                                 double start, double plant_time_constant) {
+  const double daz = to.az - from.az, del = to.el - from.el, angle = std::hypot(daz, del);
+  if (!(angle >= units::deg_to_rad(0.1)))
+    throw InputError("--pursuit", "the target must differ from the start by at least 0.1 degree");
+  const double lead = plant_time_constant * speed / angle;  // lead per unit of the displacement
+  const GazeDirection from_lead{from.az + lead * daz, from.el + lead * del};
+  const GazeDirection to_lead{to.az + lead * daz, to.el + lead * del};
+  const double limit = units::deg_to_rad(40);
+  if (std::abs(to_lead.az) > limit || std::abs(to_lead.el) > limit)
+    throw InputError("--pursuit", "the pursuit command (target + T x speed) must stay within ±40 degrees");
+  const double end = start + angle / speed;
+  return {{0, from, false}, {start, from_lead, false}, {end, to_lead, true}, {end + 1e-4, to, false}};
+}
+
 }  // namespace eyesim

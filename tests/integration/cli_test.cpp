@@ -466,7 +466,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadArgs{"--pursuit 0,0", "--pursuit"}, BadArgs{"--pursuit 38,0 --speed 50", "--pursuit"},
                       BadArgs{"--pursuit 10,0 --speed 500", "--speed"},
                       BadArgs{"--hold 0,0 --patient normal --model openeyesim-2016", "--patient"},
-                      BadArgs{"--hold 0,0 --scenario post-op", "--scenario"},
+                      BadArgs{"--hold 0,0 --scenario post-op", "--scenario"}, BadArgs{"--hold 0,0 --speed 10", "--speed"},
                       BadArgs{"--hold 0,0 --patient no-such-patient", "no such example patient"}),
     [](const auto& info) { return "case" + std::to_string(info.index); });
 

@@ -31,6 +31,14 @@ ExcitationFunction make_gaze_sequence(const EyeModel& right, const EyeModel& lef
                                       const InnervationOptions& law = {}, double ramp_step = 0.005,
                                       double interpupillary_distance = 0.062);
 
+/// Smooth pursuit from `from` to `to` [rad, head frame] at `speed` [rad/s], starting at `start`
+/// [s], as keyframes for make_gaze_sequence: Robinson's position + velocity command for a plant
+/// of dominant time constant `plant_time_constant` [s] — the command leads the moving target by
+/// T·speed (a step at onset, the ramp, a step back when it stops), so the eye follows without lag.
+/// Throws InputError("--pursuit") if from ≈ to (< 0.1°) or the led command leaves ±40°.
+std::vector<GazeKeyframe> make_pursuit_keyframes(const GazeDirection& from, const GazeDirection& to, double speed,
+                                                 double start = 0.05, double plant_time_constant = 0.2);
+
 /// Gaze direction of eye `side` (centre at ±IPD/2 on the head's x axis) towards the point at
 /// `distance` [m] along head-frame direction `gaze` (0 = infinity: the direction itself).
 GazeDirection eye_gaze_towards(Side side, const GazeDirection& gaze, double distance, double interpupillary_distance);
