@@ -200,8 +200,8 @@ int run_hess(const Argv& argv) {
               continue;
             if (!p.converged) std::snprintf(cell, sizeof cell, "%-30s", "  not converged");
             else
-              std::snprintf(cell, sizeof cell, "HD %+6.1f VD %+6.1f T %+5.1f%s", in_units(p.hd, pd), in_units(p.vd, pd),
-                            rad_to_deg(p.torsion), p.reachable ? " " : "*");
+              std::snprintf(cell, sizeof cell, "HD %+6.1f VD %+6.1f T %+5.1f%s", unsigned_zero(in_units(p.hd, pd), 1),
+                            unsigned_zero(in_units(p.vd, pd), 1), unsigned_zero(rad_to_deg(p.torsion), 1), p.reachable ? " " : "*");
           }
           line += std::string("  ") + cell;
         }
@@ -216,9 +216,10 @@ int run_hess(const Argv& argv) {
           continue;
         }
         std::printf("    %-6s (%+5.1f,%+5.1f)  (%+6.2f,%+6.2f,%+6.2f)        %+6.2f  %+6.2f  %+5.2f%s\n", p.field.c_str(),
-                    rad_to_deg(p.target.az), rad_to_deg(p.target.el), rad_to_deg(p.following_eye.gaze.az),
-                    rad_to_deg(p.following_eye.gaze.el), rad_to_deg(p.following_eye.torsion), in_units(p.hd, pd),
-                    in_units(p.vd, pd), rad_to_deg(p.torsion),
+                    unsigned_zero(rad_to_deg(p.target.az), 1), unsigned_zero(rad_to_deg(p.target.el), 1),
+                    unsigned_zero(rad_to_deg(p.following_eye.gaze.az), 2), unsigned_zero(rad_to_deg(p.following_eye.gaze.el), 2),
+                    unsigned_zero(rad_to_deg(p.following_eye.torsion), 2), unsigned_zero(in_units(p.hd, pd), 2),
+                    unsigned_zero(in_units(p.vd, pd), 2), unsigned_zero(rad_to_deg(p.torsion), 2),
                     p.reachable ? "" : ("  (fixing eye short by " + fixed(rad_to_deg(p.fixation_error), 2) + " deg)").c_str());
       }
     }

@@ -142,6 +142,8 @@ void require_finite_json(const nlohmann::json& j, const std::string& path) {
   if (j.is_array())
     for (size_t i = 0; i < j.size(); ++i) require_finite_json(j[i], path + "[" + std::to_string(i) + "]");
 }
+double unsigned_zero(double x, int decimals) { return std::abs(x) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : x; }
+
 reports::ImageFormat plot_format_for(const std::string& path, const std::string& option) {
   const auto dot = path.rfind('.');
   const auto f = dot == std::string::npos ? std::nullopt : reports::image_format_from_name(path.substr(dot + 1));

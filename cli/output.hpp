@@ -37,6 +37,9 @@ nlohmann::json equilibrium_json(const OculomotorModel& model, Side side, const E
 /// Image format of a --plot FILE from its extension (.svg, .png, .pdf); throws InputError(option).
 reports::ImageFormat plot_format_for(const std::string& path, const std::string& option);
 
+/// x, or +0 if it prints as zero with `decimals` decimals: a table must never show "-0.0".
+double unsigned_zero(double x, int decimals);
+
 /// Rounds to a fixed number of decimals for printing (JSON keeps full precision).
 std::string fixed(double x, int decimals);
 

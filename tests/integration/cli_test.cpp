@@ -269,6 +269,12 @@ TEST(Cli, HessTextTableAndScenarios) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("squint-angle table"), std::string::npos);
   EXPECT_NE(r.out.find("prism dioptres"), std::string::npos);
+  // The VI palsy's table has zero cells (the fixing eye at primary, straight gaze torsion): they
+  // print as +0.0, never as a negative zero a clinician would read as a deviation.
+  const CliRun vi = run("hess r-vi-palsy");
+  ASSERT_EQ(vi.code, 0) << vi.err;
+  EXPECT_EQ(vi.out.find("-0.0 "), std::string::npos) << vi.out;
+  EXPECT_EQ(vi.out.find("-0.00"), std::string::npos) << vi.out;
   const auto pre = nlohmann::json::parse(run("hess r-esotropia-plan --json").out);
   const auto post = nlohmann::json::parse(run("hess r-esotropia-plan --scenario post-op --json").out);
   EXPECT_EQ(post["scenario"], "post-op");
