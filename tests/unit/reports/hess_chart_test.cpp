@@ -16,7 +16,6 @@ namespace {
 
 using testing::PngImage;
 using testing::Rgb;
-Rgb pixel(const PngImage& img, double x, double y) { return img.at(x, y); }
 
 std::vector<clinical::HessChart> vi_charts() {
   return clinical::compute_hess(clinical::build_patient_eyes(clinical::load_patient("r-vi-palsy"), ""),
@@ -35,7 +34,7 @@ TEST(HessChart, RedPointsAreWhereTheNumbersSay) {
       const auto& p = chart.points[i];
       const Point2 red = hess_chart_position(charts, style, panel, units::rad_to_deg(p.following_eye.gaze.az),
                                              units::rad_to_deg(p.following_eye.gaze.el));
-      const Rgb c = pixel(img, red.x, red.y);
+      const Rgb c = img.at(red.x, red.y);
       EXPECT_GT(c.r, 180) << "panel " << panel << " point " << i;
       EXPECT_LT(c.g, 90);
       EXPECT_LT(c.b, 90);
@@ -44,7 +43,7 @@ TEST(HessChart, RedPointsAreWhereTheNumbersSay) {
     const auto& primary = chart.points[4];
     ASSERT_GT(std::abs(units::rad_to_deg(primary.hd)), 3);
     const Point2 blue = hess_chart_position(charts, style, panel, 0, 0);
-    const Rgb c = pixel(img, blue.x, blue.y);
+    const Rgb c = img.at(blue.x, blue.y);
     EXPECT_GT(c.b, 180);
     EXPECT_LT(c.r, 90);
   }
@@ -78,7 +77,7 @@ TEST(HessChart, OverlayAndMeasuredPoints) {
   const PngImage img(png);
   ASSERT_EQ(img.status(), CAIRO_STATUS_SUCCESS);
   const Point2 g = hess_chart_position(pre, style, 1, 7, 22);
-  const Rgb green = pixel(img, g.x, g.y);
+  const Rgb green = img.at(g.x, g.y);
   EXPECT_GT(green.g, 120);
   EXPECT_LT(green.r, 80);
   // The overlay's primary-position point of the right-eye panel: a hollow orange ring (sample its rim).
@@ -87,7 +86,7 @@ TEST(HessChart, OverlayAndMeasuredPoints) {
                                        units::rad_to_deg(post_primary.following_eye.gaze.el));
   bool orange = false;
   for (double dx = -4.5; dx <= 4.5; dx += 0.5) {
-    const Rgb c = pixel(img, o.x + dx, o.y);
+    const Rgb c = img.at(o.x + dx, o.y);
     orange |= c.r > 200 && c.g > 100 && c.g < 190 && c.b < 80;
   }
   EXPECT_TRUE(orange);
