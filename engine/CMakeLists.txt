@@ -15,6 +15,7 @@ add_library(eyesim_engine
   src/orbital_tissue.cpp
   src/eye_model.cpp
   src/model_io.cpp
+  src/storage_file.cpp
   src/statics.cpp
   src/metabolics.cpp
   src/box_qp.cpp

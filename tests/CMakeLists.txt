@@ -12,6 +12,7 @@ add_executable(engine_unit_tests
   unit/engine/orbital_tissue_test.cpp
   unit/engine/statics_test.cpp
   unit/engine/model_io_test.cpp
+  unit/engine/storage_file_test.cpp
   unit/engine/innervation_test.cpp
   unit/engine/metabolics_test.cpp
   unit/engine/dynamics_test.cpp)
