@@ -16,6 +16,7 @@ add_library(eyesim_engine
   src/eye_model.cpp
   src/model_io.cpp
   src/storage_file.cpp
+  src/osim_import.cpp
   src/statics.cpp
   src/metabolics.cpp
   src/box_qp.cpp
@@ -34,7 +35,7 @@ target_include_directories(eyesim_engine
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(eyesim_engine
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT SimTKsimbody)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT SimTKsimbody pugixml::pugixml)
 # Debian's Simbody 3.7 was compiled without NDEBUG and its State layout depends on it: every source
 # that includes a Simbody header is compiled without NDEBUG in every build type (debian-deps.md §0).
 # Its headers are also not C++20-clean (GCC 12: ambiguous rewritten operator==), so the one Simbody

@@ -13,6 +13,7 @@ add_executable(engine_unit_tests
   unit/engine/statics_test.cpp
   unit/engine/model_io_test.cpp
   unit/engine/storage_file_test.cpp
+  unit/engine/osim_import_test.cpp
   unit/engine/innervation_test.cpp
   unit/engine/metabolics_test.cpp
   unit/engine/dynamics_test.cpp)

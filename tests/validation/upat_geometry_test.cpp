@@ -8,6 +8,7 @@
 #include "eyesim/engine/model_io.hpp"
 #include "eyesim/engine/muscle.hpp"
 #include "eyesim/engine/muscle_path.hpp"
+#include "eyesim/engine/osim_import.hpp"
 
 namespace eyesim {
 namespace {
@@ -49,16 +50,16 @@ constexpr double kLengthTolerance = 0.006;  // mm
 constexpr double kNormTolerance = 0.0006;
 constexpr double kArmTolerance = 0.006;     // mm
 
-TEST(UpatGeometry, PrimaryPositionPathsMatchTheIndependentDerivation) {
-  const OculomotorModel model = parse_model_json(kUpatModel, "upat-test");
+const std::vector<Expected> kExpected = {
+    {Muscle::LR, 51.58, 17.06, 0.882, {0.13, -0.20, -12.00}}, {Muscle::MR, 39.78, 14.96, 0.881, {0.08, 0.09, 12.00}},
+    {Muscle::SR, 44.90, 17.10, 0.880, {11.89, -1.32, 0.97}},  {Muscle::IR, 44.90, 13.22, 0.881, {-11.24, 3.30, 2.60}},
+    {Muscle::SO, 62.73, 22.14, 0.916, {-6.85, -9.64, -2.05}}, {Muscle::IO, 38.14, 16.50, 0.892, {7.41, 8.33, -4.43}}};
+
+void expect_upat_primary_geometry(const EyeModel& eye) {
   PerMuscle<MusclePath> paths;
-  compute_muscle_paths(model.right, FickAngles{}, false, paths);
-  const std::vector<Expected> expected = {
-      {Muscle::LR, 51.58, 17.06, 0.882, {0.13, -0.20, -12.00}}, {Muscle::MR, 39.78, 14.96, 0.881, {0.08, 0.09, 12.00}},
-      {Muscle::SR, 44.90, 17.10, 0.880, {11.89, -1.32, 0.97}},  {Muscle::IR, 44.90, 13.22, 0.881, {-11.24, 3.30, 2.60}},
-      {Muscle::SO, 62.73, 22.14, 0.916, {-6.85, -9.64, -2.05}}, {Muscle::IO, 38.14, 16.50, 0.892, {7.41, 8.33, -4.43}}};
-  for (const Expected& e : expected) {
-    const MuscleParameters& m = model.right.muscle(e.muscle);
+  compute_muscle_paths(eye, FickAngles{}, false, paths);
+  for (const Expected& e : kExpected) {
+    const MuscleParameters& m = eye.muscle(e.muscle);
     const MusclePath& p = paths[e.muscle];
     SCOPED_TRACE(std::string(muscle_name(e.muscle)));
     EXPECT_TRUE(p.wraps);
@@ -67,6 +68,19 @@ TEST(UpatGeometry, PrimaryPositionPathsMatchTheIndependentDerivation) {
     EXPECT_NEAR(compute_muscle_tension(m, p.length, 0).norm_fiber_length, e.l_norm, kNormTolerance);
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.moment_arm_O[k] * 1e3, e.moment_arm_mm[k], kArmTolerance) << k;
   }
+}
+
+TEST(UpatGeometry, PrimaryPositionPathsMatchTheIndependentDerivation) {
+  expect_upat_primary_geometry(parse_model_json(kUpatModel, "upat-test").right);
+}
+
+// The same numbers from the .osim file itself, through the importer's frame mapping (no hand
+// typing): path lengths, wrapped segments, fibre lengths on UPAT's curves and moment arms.
+TEST(UpatGeometry, ImportedV4ModelReproducesTheDerivation) {
+  const OculomotorModel model =
+      load_osim_model(std::string(EYESIM_SOURCE_DIR) + "/data/upat/UPAT_Eye_Model_Passive_Pulleys_v4.osim");
+  SCOPED_TRACE("right eye of the imported v4 model");
+  expect_upat_primary_geometry(model.right);
 }
 
 }  // namespace
