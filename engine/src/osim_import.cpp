@@ -738,7 +738,13 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
   for (Node b : model_node.child("BodySet").child("objects").children()) {
     if (b.type() != pugi::node_element) continue;
     if (std::string(b.name()) != "Body") fail(b, "unsupported body type");
-    if (std::string(b.attribute("name").as_string()) == "ground") continue;  // OpenSim 3's ground body
+    if (std::string(b.attribute("name").as_string()) == "ground") {  // OpenSim 3's ground body
+      allow_only(b, {"mass", "mass_center", "inertia_xx", "inertia_yy", "inertia_zz", "inertia_xy", "inertia_xz",
+                     "inertia_yz", "Joint", "WrapObjectSet"});
+      for (Node w : b.child("WrapObjectSet").child("objects").children())
+        if (w.type() == pugi::node_element) fail(w, "wrap objects on ground are not supported");
+      continue;
+    }
     bodies.push_back(read_body(b));
     for (Node j : b.child("Joint").children()) {
       if (j.type() != pugi::node_element) continue;
