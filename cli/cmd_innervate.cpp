@@ -24,7 +24,7 @@ static equilibrium of muscles and orbital tissue at that pose.
                     tonic = sum (a - A0)^2 (--tonic, default 0.1); metabolic = Umberger heat rate
   --solver S        auto (active-set QP for quadratic objectives, Ipopt for metabolic),
                     active-set, or ipopt (the solver of record, ~5 ms)
-  --model M         built-in model name or model .json file
+  --model M         built-in model name, model .json file or OpenSim .osim model
   --json            machine-readable output
 
 An unreachable target (e.g. a muscle's cap too low) is reported with status "unreachable"

@@ -20,7 +20,8 @@ image of the right), the muscle parameters, and derived primary-position values:
 length, normalised fibre length l/l0, passive tension and moment-arm vector.
 list: the built-in model names.
 
-  --model M   built-in model name (default openeyesim-2016) or a model .json file
+  --model M   built-in model name (default openeyesim-2016), a model .json file or an OpenSim
+              .osim model (docs/interop.md)
   --json      machine-readable output on stdout
 )";
 

@@ -17,7 +17,8 @@ orbital-tissue moment cancel, for fixed activations (0 = relaxed, 1 = fully inne
   --activation LIST  all six muscles, each in [0, 1], e.g.
                      LR=0.2,MR=0.2,SR=0.1,IR=0.1,SO=0.1,IO=0.1
   --eye SIDE         right (default) or left
-  --model M          built-in model name (default openeyesim-2016) or a model .json file
+  --model M          built-in model name (default openeyesim-2016), a model .json file or an
+                     OpenSim .osim model
   --json             machine-readable output on stdout
 
 Pose: anatomical Fick angles h (+adduction), v (+elevation), t (+intorsion) in degrees,

@@ -128,6 +128,64 @@ TEST(Cli, ModelShowJsonHasBothEyesAndPrimaryValues) {
   EXPECT_EQ(run("model show --model /nonexistent.json").code, 2);
 }
 
+// An OpenSim eye model is a model source wherever --model is (docs/interop.md): the imported UPAT
+// v4 right eye shows UPAT's primary-position LR geometry (reference/model-physics.md §1.6: path
+// 51.58 mm, l/l_opt 0.882 on UPAT's own curves), the skipped FixationController is in the notes,
+// statics solves on it, and an element we cannot represent is exit 2 naming the XML element.
+TEST(Cli, ModelOptionAcceptsAnOsimFile) {
+  const std::string v4 = std::string(EYESIM_SOURCE_DIR) + "/data/upat/UPAT_Eye_Model_Passive_Pulleys_v4.osim";
+  const CliRun show = run("model show --model " + v4 + " --json");
+  ASSERT_EQ(show.code, 0) << show.err;
+  const auto j = nlohmann::json::parse(show.out);
+  EXPECT_EQ(j["model"], "UPAT_Eye_Model_Passive_Pulleys_v4");
+  EXPECT_EQ(j["source"], v4);
+  EXPECT_DOUBLE_EQ(j["eyes"]["right"]["globe_radius_mm"].get<double>(), 12.0);
+  const auto& lr = j["eyes"]["right"]["muscles"]["LR"]["primary"];
+  EXPECT_NEAR(lr["path_length_mm"].get<double>(), 51.58, 0.006);  // printed to 0.01 mm
+  EXPECT_NEAR(lr["l_norm"].get<double>(), 0.882, 0.0006);         // printed to 0.001
+  bool controller_noted = false;
+  for (const auto& n : j["notes"]) controller_noted |= n.get<std::string>().find("FixationController") != std::string::npos;
+  EXPECT_TRUE(controller_noted);
+
+  const CliRun statics = run(std::string("statics ") + kTonic + " --model " + v4 + " --json");
+  ASSERT_EQ(statics.code, 0) << statics.err;
+  const auto s = nlohmann::json::parse(statics.out);
+  EXPECT_EQ(s["model"], "UPAT_Eye_Model_Passive_Pulleys_v4");
+  EXPECT_EQ(s["status"], "converged");
+
+  // The same file with its lateral rectus turned into a Thelen muscle.
+  std::string xml;
+  {
+    FILE* f = fopen(v4.c_str(), "r");
+    ASSERT_NE(f, nullptr);
+    std::array<char, 4096> buf;
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), f)) > 0) xml.append(buf.data(), n);
+    fclose(f);
+  }
+  const std::string open_tag = "<Millard2012EquilibriumMuscle name=\"r_Lateral_Rectus\">";
+  xml.replace(xml.find(open_tag), open_tag.size(), "<Thelen2003Muscle name=\"r_Lateral_Rectus\">");
+  xml.replace(xml.find("</Millard2012EquilibriumMuscle>"), 31, "</Thelen2003Muscle>");
+  const std::string bad = ::testing::TempDir() + "eyesim_cli_thelen_" + std::to_string(getpid()) + ".osim";
+  {
+    FILE* f = fopen(bad.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    fwrite(xml.data(), 1, xml.size(), f);
+    fclose(f);
+  }
+  const CliRun refused = run("model show --model " + bad + " --json");
+  std::remove(bad.c_str());
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_TRUE(refused.out.empty());
+  EXPECT_NE(refused.err.find("OpenSimDocument/Model/ForceSet/objects/Thelen2003Muscle[name=r_Lateral_Rectus]: "
+                             "unsupported force type"),
+            std::string::npos)
+      << refused.err;
+  const CliRun missing = run("statics " + std::string(kTonic) + " --model /nonexistent.osim");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("/nonexistent.osim: cannot open .osim file"), std::string::npos) << missing.err;
+}
+
 TEST(Cli, ValidatePassesOnTheDefaultModel) {
   const CliRun r = run("validate --json");
   EXPECT_EQ(r.code, 0) << r.out;

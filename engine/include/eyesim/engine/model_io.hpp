@@ -30,7 +30,9 @@ OculomotorModel load_builtin_model(const std::string& name);
 const char* default_model_name();
 
 /// `name_or_path` is a built-in model name, or a path to a model file (anything containing '/'
-/// or ending in ".json"). Empty means the default model.
+/// or ending in ".json" or ".osim"). A path ending in ".osim" is an OpenSim model, read by
+/// load_osim_model() (osim_import.hpp, docs/interop.md); any other path is eyesim JSON.
+/// Empty means the default model.
 OculomotorModel load_model(const std::string& name_or_path);
 
 }  // namespace eyesim
