@@ -197,6 +197,36 @@ TEST(OsimImport, ControllerSetIsReportedAndSkipped) {
   for (const auto& w : v1.warnings) EXPECT_NE(w.find("locked coordinate of the eye without muscles"), std::string::npos) << w;
 }
 
+// Muscles of one eye only; the other eye is the mirror image. Moving UPAT's muscle-less eye to
+// the other side (offset +62 mm instead of -62 mm) makes the muscled eye a left eye: its file
+// points are then its own O/E coordinates (head axes), and the canonical right eye is their mirror.
+TEST(OsimImport, MuscledLeftEyeIsMirroredIntoTheCanonicalRightEye) {
+  const std::string xml = replace_once(slurp(kV4), "<translation>0 0 -0.062</translation>", "<translation>0 0 0.062</translation>");
+  const OsimImport imp = parse_osim_model(xml, "left.osim");
+  EXPECT_EQ(imp.muscled_side, Side::Left);
+  EXPECT_NEAR(imp.model.interpupillary_distance, 0.062, 1e-15);
+  const Vec3 ins_B(0.0065, 0, 0.0101);  // the file's r_Lateral_Rectus insertion
+  EXPECT_EQ(imp.model.left.muscle(Muscle::LR).p_EIns, osim_to_eyesim_axes(ins_B));
+  EXPECT_EQ(imp.model.right.muscle(Muscle::LR).p_EIns, mirror_to_left(osim_to_eyesim_axes(ins_B)));
+  EXPECT_EQ(imp.coordinates[0].side, Side::Left);
+  EXPECT_EQ(imp.coordinates[0].scale, (std::array<double, 3>{-1, 1, 1}));
+  // Same geometry seen from either eye: equal path lengths at primary position.
+  PerMuscle<MusclePath> right, left;
+  compute_muscle_paths(imp.model.right, FickAngles{}, false, right);
+  compute_muscle_paths(imp.model.left, FickAngles{}, false, left);
+  for (Muscle m : kAllMuscles) EXPECT_NEAR(right[m].length, left[m].length, 1e-15) << muscle_name(m);
+}
+
+// OpenSim's all-or-none rule for the passive curve's optional properties.
+TEST(OsimImport, PartlySetOptionalCurvePropertiesAreRefused) {
+  std::string xml = slurp(kV4);
+  const std::string empty = "<stiffness_at_low_force></stiffness_at_low_force>";
+  xml.replace(xml.find(empty), empty.size(), "<stiffness_at_low_force>0.2</stiffness_at_low_force>");
+  EXPECT_EQ(import_error(xml),
+            "OpenSimDocument/Model/ForceSet/objects/Millard2012EquilibriumMuscle[name=r_Lateral_Rectus]/FiberForceLengthCurve | "
+            "stiffness_at_low_force, stiffness_at_one_norm_force and curviness must be all set or all empty (OpenSim's rule)");
+}
+
 // Anything physical we cannot represent names its element and says why.
 TEST(OsimImport, UnsupportedElementsAreNamedErrors) {
   const std::string v4 = slurp(kV4);
