@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "eyesim/engine/muscle_path.hpp"
+#include "eyesim/engine/orbital_tissue.hpp"
 
 namespace eyesim {
 namespace {
@@ -162,6 +163,26 @@ TEST(OsimImport, TissueForcesBecomeTheIsotropicLaw) {
   EXPECT_EQ(v1.k_cubic, 0.0);
   EXPECT_EQ(v1.viscosity, 0.0);
   EXPECT_EQ(import_osim_file(kV4).model.left.tissue.k_linear, v4.k_linear);  // the mirror eye's
+}
+
+// The file applies -k·q - k3·q^3 to each Fick coordinate; eyesim applies k·e + k3·e^3 about the
+// rotation axis. For a rotation about one axis from primary (here 20 deg horizontal, and 20 deg
+// vertical) the generalized forces are the same; at UPAT's oblique final pose (14.9, -14.9 deg)
+// ours are 8.8 % larger and gain a torsional part (docs/interop.md, Orbital tissue).
+TEST(OsimImport, TissueLawsAgreeOnSingleAxisRotations) {
+  const EyeModel& eye = import_osim_file(kV4).model.right;
+  const OrbitalTissueParameters& k = eye.tissue;
+  auto file_force = [&](double q) { return -k.k_linear * q - k.k_cubic * q * q * q; };
+  constexpr double kForceTolerance = 1e-15;  // N·m, rounding of ~1e-4 N·m forces
+  const double q = 20.0 * 3.14159265358979323846 / 180.0;
+  const OrbitalTissueLoad h = compute_orbital_tissue(eye, FickAngles{q, 0, 0});
+  EXPECT_NEAR(-h.dU_dq[0], file_force(q), kForceTolerance);
+  EXPECT_NEAR(h.dU_dq[1], 0, kForceTolerance);
+  const OrbitalTissueLoad v = compute_orbital_tissue(eye, FickAngles{0, q, 0});
+  EXPECT_NEAR(-v.dU_dq[1], file_force(q), kForceTolerance);
+  const OrbitalTissueLoad oblique = compute_orbital_tissue(eye, FickAngles{0.26037779, -0.26047792, -0.00100633});
+  EXPECT_NEAR(-oblique.dU_dq[0] / file_force(0.26037779), 1.088, 0.001);
+  EXPECT_GT(std::abs(oblique.dU_dq[2]), 5e-5);  // N·m: a torsional load the file does not have
 }
 
 // v4's left eye follows the right by three CoordinateCouplerConstraints l_q = r_q. In anatomical
