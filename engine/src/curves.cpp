@@ -81,6 +81,13 @@ SmoothSegmentedCurve::SmoothSegmentedCurve(const std::vector<CornerSpec>& corner
     corner_control_points(k, X, Y);
     Segment seg{to_power_basis(X), to_power_basis(Y), {}, k.x0, k.x1, 0.0};
     seg.ic = integral_coefficients(seg.xc, seg.yc);
+    for (int i = 0; i <= kTable; ++i) {
+      const double x = seg.x_first + (seg.x_last - seg.x_first) * i / kTable;
+      const double u = i == 0 ? 0.0 : i == kTable ? 1.0 : solve_u_from(seg, x, static_cast<double>(i) / kTable, 0.0, 1.0);
+      const double dxdu = horner_d1(seg.xc, u);
+      seg.u_at[i] = u;
+      seg.dudx_at[i] = dxdu > 0 ? 1.0 / dxdu : 0.0;
+    }
     seg.integral_before = segments_.empty()
                               ? 0.0
                               : segments_.back().integral_before + horner11(segments_.back().ic, 1.0);
@@ -92,22 +99,37 @@ SmoothSegmentedCurve::SmoothSegmentedCurve(const std::vector<CornerSpec>& corner
   slope_end_ = corners.back().dydx1;
 }
 
-double SmoothSegmentedCurve::solve_u(const Segment& s, double x) const {
-  // x(u) is increasing on [0, 1]; Newton from the linear guess, falling back to bisection
-  // whenever a step would leave the bracket. Converges to |x(u) - x| ~ 1e-15 in 3-5 steps.
-  double lo = 0, hi = 1;
-  double u = (x - s.x_first) / (s.x_last - s.x_first);
+double SmoothSegmentedCurve::solve_u_from(const Segment& s, double x, double u, double lo, double hi) {
+  // x(u) is increasing on [lo, hi] ∋ u(x); Newton, falling back to bisection whenever a step would
+  // leave the bracket. Stops after a Newton step shorter than 1e-8: convergence is quadratic with
+  // |x''/2x'| = O(1) here, so the u it leaves is exact to ~1e-16, at double rounding.
   for (int it = 0; it < 60; ++it) {
     const double f = horner(s.xc, u) - x;
-    if (std::abs(f) <= 1e-15 * (1.0 + std::abs(x))) break;
+    if (f == 0) break;
     if (f > 0) hi = u; else lo = u;
     const double d = horner_d1(s.xc, u);
-    double next = d > 0 ? u - f / d : -1.0;
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - u) < 1e-16) { u = next; break; }
-    u = next;
+    const double next = d > 0 ? u - f / d : -1.0;
+    if (next >= lo && next <= hi) {
+      const bool done = std::abs(next - u) < 1e-8;
+      u = next;
+      if (done) break;
+    } else {
+      u = 0.5 * (lo + hi);
+      if (hi - lo < 1e-15) break;
+    }
   }
   return u;
+}
+
+double SmoothSegmentedCurve::solve_u(const Segment& s, double x) {
+  const double dx = (s.x_last - s.x_first) / kTable;
+  const double pos = std::clamp((x - s.x_first) / dx, 0.0, static_cast<double>(kTable));
+  const int k = std::min(static_cast<int>(pos), kTable - 1);
+  const double r = pos - k, r2 = r * r, r3 = r2 * r;
+  const double guess = (2 * r3 - 3 * r2 + 1) * s.u_at[k] + (r3 - 2 * r2 + r) * dx * s.dudx_at[k] +
+                       (-2 * r3 + 3 * r2) * s.u_at[k + 1] + (r3 - r2) * dx * s.dudx_at[k + 1];
+  const double lo = s.u_at[k], hi = s.u_at[k + 1];
+  return solve_u_from(s, x, std::clamp(guess, lo, hi), lo, hi);
 }
 
 double SmoothSegmentedCurve::integral(double x) const {

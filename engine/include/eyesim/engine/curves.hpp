@@ -43,13 +43,19 @@ class SmoothSegmentedCurve {
   bool empty() const { return segments_.empty(); }
 
  private:
+  static constexpr int kTable = 64;
   struct Segment {
     std::array<double, 6> xc, yc;  ///< power-basis coefficients of x(u), y(u)
     std::array<double, 11> ic;     ///< coefficients of ∫_0^u y(s)·x'(s) ds (power basis)
     double x_first, x_last;
     double integral_before;        ///< ∫ y dx from x_begin() to x_first
+    /// u and du/dx at kTable + 1 evenly spaced x: a cubic Hermite first guess of u(x) (error
+    /// ~1e-10), so that solve_u needs one Newton step instead of four or five.
+    std::array<double, kTable + 1> u_at{}, dudx_at{};
   };
-  double solve_u(const Segment& s, double x) const;
+
+  static double solve_u(const Segment& s, double x);
+  static double solve_u_from(const Segment& s, double x, double u, double lo, double hi);
   std::vector<Segment> segments_;
   double y_begin_ = 0, slope_begin_ = 0, y_end_ = 0, slope_end_ = 0;
 };
