@@ -1,6 +1,6 @@
 // Speed of the dynamics (issue #4 goals: a 250 ms binocular saccade >= 100x faster than real
 // time, i.e. <= 2.5 ms; one second of binocular microtremor at 1 kHz output <= 20 ms), per
-// integrator. docs/benchmarks.md has the figures and why the goals are not met yet.
+// integrator. docs/benchmarks.md has the figures.
 #include <benchmark/benchmark.h>
 
 #include "eyesim/engine/excitation.hpp"
@@ -31,15 +31,17 @@ void BM_BinocularSaccade250ms(benchmark::State& state) {
   o.integrator = static_cast<IntegratorKind>(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(simulate(model().right, model().left, u, 0.25, 1000, o));
 }
-BENCHMARK(BM_BinocularSaccade250ms)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond);
+// Arg: IntegratorKind (0 Runge–Kutta–Merson, 2 CPodes, 3 ROS2 = the default), each at its default accuracy.
+BENCHMARK(BM_BinocularSaccade250ms)->Arg(3)->Arg(2)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void BM_BinocularMicrotremor1s(benchmark::State& state) {
   const ExcitationFunction hold = make_gaze_sequence(model().right, model().left, {{0, {0, 0}, false}}, law());
   const ExcitationFunction u = add_activation_noise(hold, 0.01, 80, 1, 1.0);
   SimulationOptions o;
+  o.integrator = static_cast<IntegratorKind>(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(simulate(model().right, model().left, u, 1.0, 1000, o));
 }
-BENCHMARK(BM_BinocularMicrotremor1s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BinocularMicrotremor1s)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_PlantTorque(benchmark::State& state) {
   const MuscleActivations a = innervate_gaze(model().right, {0.2, 0.1}, TorsionRule::Listing, law()).activations;

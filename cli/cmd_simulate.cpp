@@ -24,10 +24,10 @@ constexpr const char* kHelp = R"(Usage: eyesim simulate (--saccade AZ,EL | --pur
                         --hold AZ,EL | --firing-rate FILE) [--speed DPS]
                        [--from AZ,EL] [--eyes both|right|left] [--duration S] [--rate HZ]
                        [--noise SIGMA] [--noise-cutoff HZ] [--seed N] [--accuracy A]
-                       [--integrator cpodes|rkm|see2] [--model NAME|FILE | --patient P [--scenario S]]
+                       [--integrator ros2|cpodes|rkm|see2] [--model NAME|FILE | --patient P [--scenario S]]
                        [--format csv|json|sto] [-o FILE] [--plot FILE.svg|png|pdf]
 
-Forward dynamics (Simbody) of the eyes under yoked gaze commands; each command's excitations
+Forward dynamics of the eyes under yoked gaze commands; each command's excitations
 come from the clinic's innervation law (tonic, Listing torsion) for that gaze. The plant starts
 settled at the first command.
 
@@ -49,6 +49,9 @@ settled at the first command.
   --distance M      fixation distance [m] for --hold/--steps targets (default: infinity)
   --noise SIGMA     add band-limited Gaussian activation noise of this std (e.g. 0.01)
   --noise-cutoff F  its low-pass corner (default 80 Hz); --seed N (default 1) makes it repeatable
+  --integrator I    ros2 (default: the engine's Rosenbrock-W integrator), or Simbody's
+                    cpodes, rkm (Runge-Kutta-Merson), see2 (semi-explicit Euler)
+  --accuracy A      integrator relative accuracy (default 3e-3 for ros2, 1e-4 for Simbody's)
   --duration S      simulated time (default 0.5 s; sequences: their length + 0.5 s)
   --rate HZ         output samples per second (default 1000)
   --format F        csv (default), json or sto (OpenSim storage, degrees)
@@ -148,12 +151,13 @@ int run_simulate(const Argv& argv) {
   if (eyes != "both" && eyes != "right" && eyes != "left") throw InputError("--eyes", "must be both, right or left");
   so.simulate_right = eyes != "left";
   so.simulate_left = eyes != "right";
-  so.accuracy = positive_option(args, "--accuracy", 1e-4, 1e-9, 1e-2);
-  const std::string integ = args.value_or("--integrator", "cpodes");
-  if (integ == "rkm") so.integrator = IntegratorKind::RungeKuttaMerson;
+  const std::string integ = args.value_or("--integrator", "ros2");
+  if (integ == "ros2") so.integrator = IntegratorKind::Rosenbrock;
+  else if (integ == "rkm") so.integrator = IntegratorKind::RungeKuttaMerson;
   else if (integ == "cpodes") so.integrator = IntegratorKind::CPodes;
   else if (integ == "see2") so.integrator = IntegratorKind::SemiExplicitEuler2;
-  else throw InputError("--integrator", "must be rkm, cpodes or see2");
+  else throw InputError("--integrator", "must be ros2, cpodes, rkm or see2");
+  so.accuracy = positive_option(args, "--accuracy", default_accuracy(so.integrator), 1e-9, 1e-2);
   const double rate = positive_option(args, "--rate", 1000, 1, 20000);
   // `model` generates the commands; the plant is `model` too, or with --patient the patient's eyes,
   // driven by the commands of their healthy reference eyes routed through each eye's innervation

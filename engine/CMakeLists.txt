@@ -28,6 +28,7 @@ add_library(eyesim_engine
   src/excitation.cpp
   src/main_sequence.cpp
   src/simbody_plant.cpp
+  src/rosenbrock_plant.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   ${EMBEDDED_MODELS_CPP})
 target_include_directories(eyesim_engine

@@ -4,6 +4,7 @@
 #include "eyesim/engine/dynamics.hpp"
 #include "eyesim/engine/metabolics.hpp"
 #include "eyesim/engine/statics.hpp"
+#include "rosenbrock_plant.hpp"
 #include "simbody_plant.hpp"
 
 namespace eyesim {
@@ -13,9 +14,13 @@ std::string_view integrator_name(IntegratorKind k) {
     case IntegratorKind::RungeKuttaMerson: return "rkm";
     case IntegratorKind::SemiExplicitEuler2: return "see2";
     case IntegratorKind::CPodes: return "cpodes";
+    case IntegratorKind::Rosenbrock: return "ros2";
   }
   return "unknown";
 }
+
+double default_accuracy(IntegratorKind k) { return k == IntegratorKind::Rosenbrock ? 3e-3 : 1e-4; }
+double default_max_step(IntegratorKind k) { return k == IntegratorKind::Rosenbrock ? 5e-3 : 2e-3; }
 
 namespace {
 Mat3 row_major(const double* R) {
@@ -29,7 +34,8 @@ struct Simulation::Impl {
   EyeModel right, left;
   std::vector<const EyeModel*> eyes;  // the simulated ones, in plant order
   ExcitationFunction excitation;
-  std::unique_ptr<detail::SimbodyPlant> plant;
+  std::unique_ptr<detail::SimbodyPlant> plant;        // one of the two
+  std::unique_ptr<detail::RosenbrockPlant> native;
 
   void excitations(double t, MuscleActivations& r, MuscleActivations& l) const {
     for (Muscle m : kAllMuscles) r[m] = l[m] = 0;
@@ -52,6 +58,32 @@ Simulation::Simulation(const EyeModel& right, const EyeModel& left, ExcitationFu
   if (options.simulate_left) im.eyes.push_back(&im.left);
   MuscleActivations ur, ul;
   im.excitations(0.0, ur, ul);
+  std::vector<FickAngles> q_start;
+  for (const EyeModel* eye : im.eyes) {
+    // Start settled: activations = excitations, at their static equilibrium, at rest.
+    const std::optional<FickAngles>& given =
+        eye->side == Side::Right ? options.initial_pose_right : options.initial_pose_left;
+    q_start.push_back(given ? *given : solve_equilibrium(*eye, eye->side == Side::Right ? ur : ul).pose);
+  }
+  Impl* self = &im;
+  const bool damped = options.damped, frozen = options.frozen_activations;
+  if (options.integrator == IntegratorKind::Rosenbrock) {
+    detail::RosenbrockSetup rs;
+    rs.eyes = im.eyes;
+    rs.q_start = q_start;
+    for (const EyeModel* eye : im.eyes) rs.a_start.push_back(eye->side == Side::Right ? ur : ul);
+    rs.excitation = [self](double t, int e, MuscleActivations& u) {
+      MuscleActivations r, l;
+      self->excitations(t, r, l);
+      u = self->eyes[e]->side == Side::Right ? r : l;
+    };
+    rs.damped = damped;
+    rs.frozen_activations = frozen;
+    rs.accuracy = options.accuracy.value_or(default_accuracy(options.integrator));
+    rs.max_step = options.max_step.value_or(default_max_step(options.integrator));
+    im.native = std::make_unique<detail::RosenbrockPlant>(std::move(rs));
+    return;
+  }
   detail::PlantSetup setup;
   setup.num_eyes = static_cast<int>(im.eyes.size());
   for (int e = 0; e < setup.num_eyes; ++e) {
@@ -60,15 +92,11 @@ Simulation::Simulation(const EyeModel& right, const EyeModel& left, ExcitationFu
     setup.centre[e] = {eye.side == Side::Right ? 0.031 : -0.031, 0, 0};
     setup.mass[e] = eye.globe_mass;
     setup.radius[e] = eye.globe_radius;
-    // Start settled: activations = excitations, at their static equilibrium, at rest.
-    const std::optional<FickAngles>& given = eye.side == Side::Right ? options.initial_pose_right : options.initial_pose_left;
-    const Mat3 R = compute_R_OE(eye.side, given ? *given : solve_equilibrium(eye, u).pose);
+    const Mat3 R = compute_R_OE(eye.side, q_start[e]);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) setup.R_start[e][3 * i + j] = R(i, j);
     for (int k = 0; k < kNumMuscles; ++k) setup.a_start[e][k] = u.values[k];
   }
-  Impl* self = &im;
-  const bool damped = options.damped, frozen = options.frozen_activations;
   setup.torque = [self, damped](int e, const double* R, const double* w, const double* a, double* out) {
     const EyeModel& eye = *self->eyes[e];
     MuscleActivations act;
@@ -89,8 +117,8 @@ Simulation::Simulation(const EyeModel& right, const EyeModel& left, ExcitationFu
     for (int k = 0; k < kNumMuscles; ++k) adot[k] = compute_activation_rate(eye, u.values[k], a[k]);
   };
   setup.integrator = static_cast<int>(options.integrator);
-  setup.accuracy = options.accuracy;
-  setup.max_step = options.max_step;
+  setup.accuracy = options.accuracy.value_or(default_accuracy(options.integrator));
+  setup.max_step = options.max_step.value_or(default_max_step(options.integrator));
   im.plant = std::make_unique<detail::SimbodyPlant>(std::move(setup));
 }
 
@@ -98,12 +126,17 @@ Simulation::~Simulation() = default;
 
 void Simulation::set_excitation(ExcitationFunction excitation) {
   impl_->excitation = std::move(excitation);
-  impl_->plant->input_changed();
+  if (impl_->native) impl_->native->input_changed();
+  else impl_->plant->input_changed();
 }
 
-bool Simulation::advance_to(double t) { return impl_->plant->advance_to(t); }
-double Simulation::time() const { return impl_->plant->time(); }
-int Simulation::steps_taken() const { return impl_->plant->steps_taken(); }
+bool Simulation::advance_to(double t) {
+  return impl_->native ? impl_->native->advance_to(t) : impl_->plant->advance_to(t);
+}
+double Simulation::time() const { return impl_->native ? impl_->native->time() : impl_->plant->time(); }
+int Simulation::steps_taken() const {
+  return impl_->native ? impl_->native->steps_taken() : impl_->plant->steps_taken();
+}
 
 TrajectorySample Simulation::sample() const {
   const Impl& im = *impl_;
@@ -113,14 +146,21 @@ TrajectorySample Simulation::sample() const {
   im.excitations(out.time, ur, ul);
   for (int e = 0; e < static_cast<int>(im.eyes.size()); ++e) {
     const EyeModel& eye = *im.eyes[e];
-    double R[9], w[3], a[6];
-    im.plant->read(e, R, w, a);
     EyeSample& es = eye.side == Side::Right ? out.right : out.left;
-    es.pose = compute_fick_angles(eye.side, row_major(R));
-    es.w_OE_O = Vec3(w[0], w[1], w[2]);
-    for (int k = 0; k < kNumMuscles; ++k) es.activation.values[k] = a[k];
+    std::optional<PlantTorque> native_torque;
+    if (im.native) {
+      im.native->read(e, es.pose, es.w_OE_O, es.activation);
+      native_torque = im.native->torque(e);
+    } else {
+      double R[9], w[3], a[6];
+      im.plant->read(e, R, w, a);
+      es.pose = compute_fick_angles(eye.side, row_major(R));
+      es.w_OE_O = Vec3(w[0], w[1], w[2]);
+      for (int k = 0; k < kNumMuscles; ++k) es.activation.values[k] = a[k];
+    }
     es.excitation = eye.side == Side::Right ? ur : ul;
-    const PlantTorque t = compute_plant_torque(eye, es.pose, es.w_OE_O, es.activation);
+    const PlantTorque t =
+        native_torque ? *native_torque : compute_plant_torque(eye, es.pose, es.w_OE_O, es.activation);
     es.tension = t.tension;
     for (Muscle m : kAllMuscles)
       es.metabolic_rate += compute_metabolic_rate(eye.muscles[m], eye.metabolics, es.excitation[m],
@@ -136,8 +176,9 @@ std::vector<TrajectorySample> simulate(const EyeModel& right, const EyeModel& le
                                        double* failed_at) {
   Simulation sim(right, left, u, options);
   std::vector<TrajectorySample> out;
-  out.push_back(sim.sample());
   const int n = static_cast<int>(std::floor(duration * rate + 1e-9));
+  out.reserve(static_cast<std::size_t>(n) + 1);
+  out.push_back(sim.sample());
   if (failed_at) *failed_at = -1;
   for (int i = 1; i <= n; ++i) {
     if (!sim.advance_to(i / rate)) {

@@ -197,7 +197,6 @@ double solve_pulse_width(const EyeModel& eye, const PulseStep& saccade, const In
     PulseStep p = saccade;
     p.pulse_width = width;
     SimulationOptions so;
-    so.accuracy = 1e-4;
     so.simulate_left = eye.side == Side::Left;
     so.simulate_right = eye.side == Side::Right;
     const ExcitationFunction u = make_pulse_step(eye, eye, p, law);

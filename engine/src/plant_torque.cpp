@@ -28,6 +28,8 @@ PlantTorque compute_plant_torque(const EyeModel& eye, const FickAngles& q, const
     out.norm_fiber_length[m] = t.norm_fiber_length;
     out.active_force[m] = eye.muscles[m].max_isometric_force * eye.muscles[m].active_force_scale * act *
                           t.active_force_length * t.force_velocity;
+    out.moment_arm_O[m] = path.moment_arm_O;
+    out.dtension_dactivation[m] = (a[m] > 0.0 && a[m] < 1.0) ? t.dtension_dactivation : 0.0;
     out.torque_O += t.tension * path.moment_arm_O;
   }
   return out;
@@ -47,6 +49,16 @@ double compute_activation_rate(const EyeModel& eye, double u, double a) {
   const double tau = u > a ? eye.activation_time_constant * (0.5 + 1.5 * a)
                            : eye.deactivation_time_constant / (0.5 + 1.5 * a);
   return (u - a) / tau;
+}
+
+double compute_activation_rate_derivative(const EyeModel& eye, double u, double a) {
+  if (a < 0.0 || a > 1.0) return 0.0;
+  u = std::clamp(u, 0.0, 1.0);
+  if (u > a) {
+    const double tau = eye.activation_time_constant * (0.5 + 1.5 * a);
+    return -1.0 / tau - (u - a) * 1.5 * eye.activation_time_constant / (tau * tau);
+  }
+  return (1.5 * (u - a) - (0.5 + 1.5 * a)) / eye.deactivation_time_constant;
 }
 
 }  // namespace eyesim

@@ -23,6 +23,8 @@ struct PlantTorque {
   PerMuscle<double> lengthening_speed{};  ///< dL/dt [m/s], negative = shortening
   PerMuscle<double> norm_fiber_length{};
   PerMuscle<double> active_force{};    ///< F_max·k_a·a·f_L·f_V [N]
+  PerMuscle<Vec3> moment_arm_O{};      ///< torque per unit tension [m], in O
+  PerMuscle<double> dtension_dactivation{};  ///< ∂T/∂a [N] (0 where a is clamped)
 };
 /// Pure function (no Simbody): w_OE_O is the angular velocity [rad/s] in O. `damped` = false
 /// drops the velocity-dependent forces (force–velocity, tissue viscosity): the conservative plant
@@ -37,17 +39,27 @@ double compute_plant_potential(const EyeModel& eye, const FickAngles& q, const M
 /// Activation dynamics (Winters 1995 / OpenSim first-order): ȧ = (u − a)/τ, τ = τ_act·(0.5 + 1.5a)
 /// when u > a, τ_deact/(0.5 + 1.5a) otherwise. u and a are clamped to [0, 1].
 double compute_activation_rate(const EyeModel& eye, double u, double a);
+/// ∂ȧ/∂a of compute_activation_rate at fixed u [1/s] (one-sided where a is clamped: 0 outside [0, 1]).
+double compute_activation_rate_derivative(const EyeModel& eye, double u, double a);
 
-enum class IntegratorKind { RungeKuttaMerson, SemiExplicitEuler2, CPodes };
+/// Simbody's Runge–Kutta–Merson, semi-explicit Euler 2 and CPodes BDF; or the engine's own
+/// Rosenbrock–W (ROS2) integrator of the same equations (engine/src/rosenbrock_plant.hpp).
+enum class IntegratorKind { RungeKuttaMerson, SemiExplicitEuler2, CPodes, Rosenbrock };
 std::string_view integrator_name(IntegratorKind k);
+/// The accuracy each integrator was validated at: 3e-3 for ROS2, 1e-4 for Simbody's.
+double default_accuracy(IntegratorKind k);
+/// [s]: 5 ms for ROS2 (its dense output decouples steps from output times), 2 ms for Simbody's.
+double default_max_step(IntegratorKind k);
 
 struct SimulationOptions {
-  /// CPodes (BDF) at 1e-4 was the best of the three measured against a tight reference:
-  /// 2.5e-4° worst pose error on a 10° saccade at 2.4× the speed of Runge–Kutta–Merson
-  /// (docs/model.md §Dynamics).
-  IntegratorKind integrator = IntegratorKind::CPodes;
-  double accuracy = 1e-4;     ///< integrator relative accuracy
-  double max_step = 2e-3;     ///< [s]
+  /// The engine's ROS2 by default: against a tight Runge–Kutta–Merson reference it keeps a 10°
+  /// saccade within 0.012° and 2.5 °/s at 10× the speed of CPodes (docs/model.md §Dynamics).
+  /// Simbody's integrators stay available as the solvers of record.
+  IntegratorKind integrator = IntegratorKind::Rosenbrock;
+  /// Integrator relative accuracy; unset = the integrator's default (default_accuracy).
+  std::optional<double> accuracy;
+  /// Largest step [s]; unset = the integrator's default (default_max_step).
+  std::optional<double> max_step;
   bool simulate_right = true, simulate_left = true;
   bool damped = true;          ///< false: no force–velocity, no tissue viscosity (energy check)
   bool frozen_activations = false;  ///< true: activations stay at their initial values
