@@ -165,7 +165,7 @@ TrajectorySample Simulation::sample() const {
     for (Muscle m : kAllMuscles)
       es.metabolic_rate += compute_metabolic_rate(eye.muscles[m], eye.metabolics, es.excitation[m],
                                                   std::clamp(es.activation[m], 0.0, 1.0), t.norm_fiber_length[m],
-                                                  t.lengthening_speed[m], t.active_force[m])
+                                                  t.lengthening_speed[m], t.active_force[m], t.active_force_length[m])
                                .total;
   }
   return out;

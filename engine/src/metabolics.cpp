@@ -11,23 +11,27 @@ double compute_muscle_mass(const MuscleParameters& m, const MetabolicParameters&
 
 namespace {
 // Activation+maintenance heat coefficient h_AM = 1.28·%FT + 25 [W/kg] and its length scaling.
-double am_coefficient(const MuscleParameters& m, const MetabolicParameters& p, double l_norm) {
+double am_coefficient(const MetabolicParameters& p, double l_norm, double f_iso) {
   const double h_am = 128.0 * (1.0 - p.slow_twitch_fraction) + 25.0;
   if (l_norm <= 1.0) return h_am;
-  return h_am * (0.4 + 0.6 * m.curves.active_force_length(l_norm));
+  return h_am * (0.4 + 0.6 * f_iso);
 }
 }  // namespace
 
 MetabolicRate compute_metabolic_rate(const MuscleParameters& m, const MetabolicParameters& p, double u, double a,
                                      double l_norm, double v_fiber, double active_force) {
+  return compute_metabolic_rate(m, p, u, a, l_norm, v_fiber, active_force, m.curves.active_force_length(l_norm));
+}
+
+MetabolicRate compute_metabolic_rate(const MuscleParameters& m, const MetabolicParameters& p, double u, double a,
+                                     double l_norm, double v_fiber, double active_force, double f_iso) {
   MetabolicRate out;
   out.mass = compute_muscle_mass(m, p);
   const double r = p.slow_twitch_fraction, S = p.aerobic_factor;
   const double A = u > a ? u : 0.5 * (u + a);
   const double A_pos = std::max(A, 0.0);
-  const double f_iso = m.curves.active_force_length(l_norm);
   // Per kilogram:
-  const double h_am = S * std::pow(A_pos, 0.6) * am_coefficient(m, p, l_norm);
+  const double h_am = S * std::pow(A_pos, 0.6) * am_coefficient(p, l_norm, f_iso);
   const double v_bar = v_fiber / m.optimal_fiber_length;  // l_opt/s
   const double vmax_ft = m.max_contraction_velocity, vmax_st = vmax_ft / 2.5;
   const double alpha_ft = 153.0 / vmax_ft, alpha_st = 100.0 / vmax_st;
@@ -53,7 +57,7 @@ StaticMetabolicTerms compute_static_metabolic_rate(const MuscleParameters& m, co
                                                    double l_norm) {
   StaticMetabolicTerms out;
   const double mass = compute_muscle_mass(m, p);
-  const double c = mass * p.aerobic_factor * am_coefficient(m, p, l_norm);
+  const double c = mass * p.aerobic_factor * am_coefficient(p, l_norm, m.curves.active_force_length(l_norm));
   out.coefficient = c;
   const double a_pos = std::max(a, 0.0);
   const double heat = c * std::pow(a_pos, 0.6);

@@ -26,6 +26,7 @@ PlantTorque compute_plant_torque(const EyeModel& eye, const FickAngles& q, const
     out.tension[m] = t.tension;
     out.lengthening_speed[m] = speed;
     out.norm_fiber_length[m] = t.norm_fiber_length;
+    out.active_force_length[m] = t.active_force_length;
     out.active_force[m] = eye.muscles[m].max_isometric_force * eye.muscles[m].active_force_scale * act *
                           t.active_force_length * t.force_velocity;
     out.moment_arm_O[m] = path.moment_arm_O;

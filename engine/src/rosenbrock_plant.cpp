@@ -14,10 +14,11 @@ using StateMat = Eigen::Matrix<double, kN, kN>;
 
 const double kGamma = 1.0 + 1.0 / std::sqrt(2.0);  // ROS2's γ (L-stable)
 
-// Error weights: a component's local error counts against accuracy·(scale + |x|). The scales are
-// the sizes of the quantities in a saccade: 0.1 rad of pose, 10 rad/s of angular speed, 1 of
-// activation (docs/model.md §Dynamics has the accuracy this buys).
-constexpr double kScale[kN] = {0.1, 0.1, 0.1, 10, 10, 10, 1, 1, 1, 1, 1, 1};
+// Error weights: a component's local error counts against accuracy·(scale + |x|). The scales
+// (0.03 rad ≈ 1.7° of pose, 3 rad/s ≈ 170 °/s of angular speed, 1 of activation) were chosen by
+// measurement against a tight Simbody reference (docs/model.md §Dynamics): looser pose and speed
+// scales let the slow post-saccadic drift accumulate 0.02–0.03° with 5 ms steps.
+constexpr double kScale[kN] = {0.03, 0.03, 0.03, 3, 3, 3, 1, 1, 1, 1, 1, 1};
 
 // The q and ω columns of the Jacobian are finite differences, reused (ROS2 keeps its order with
 // any W) until the state has moved this far from where they were taken, a step is rejected, or

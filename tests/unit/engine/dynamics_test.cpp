@@ -1,10 +1,14 @@
-// Forward dynamics on Simbody (engine/src/dynamics.cpp, simbody_plant.cpp): the checks a
-// physiologist makes before trusting a simulation — no start-up transient, a long damped run
-// settles where statics says, both eyes mirror, the frictionless plant conserves energy, passive
-// return is overdamped, integrators agree.
+// Forward dynamics (engine/src/dynamics.cpp; Simbody in simbody_plant.cpp, the engine's ROS2 in
+// rosenbrock_plant.cpp): the checks a physiologist makes before trusting a simulation — no start-up
+// transient, a long damped run settles where statics says, both eyes mirror, the frictionless plant
+// conserves energy, passive return is overdamped, integrators agree — and the checks of the native
+// integrator against Simbody as the solver of record.
 #include "eyesim/engine/dynamics.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
 
 #include "eyesim/engine/excitation.hpp"
 #include "eyesim/engine/statics.hpp"
@@ -24,6 +28,31 @@ MuscleActivations command(Side side, double az_deg, double el_deg) {
 
 ExcitationFunction constant(const MuscleActivations& r, const MuscleActivations& l) {
   return [r, l](double, MuscleActivations& ur, MuscleActivations& ul) { ur = r, ul = l; };
+}
+
+// The analytic pieces of ROS2's Jacobian against central differences: ∂ȧ/∂a of the activation
+// dynamics (both branches), and ∂τ/∂a_m = (∂T_m/∂a)·m_m of the plant torque.
+TEST(Dynamics, ActivationJacobianMatchesFiniteDifferences) {
+  const EyeModel& eye = test::default_model().right;
+  for (double u : {0.0, 0.05, 0.4, 1.0})
+    for (double a : {0.03, 0.3, 0.7, 0.97}) {
+      const double d = 1e-6;
+      const double fd = (compute_activation_rate(eye, u, a + d) - compute_activation_rate(eye, u, a - d)) / (2 * d);
+      EXPECT_NEAR(compute_activation_rate_derivative(eye, u, a), fd, 1e-6 * std::abs(fd) + 1e-3) << u << " " << a;
+    }
+  MuscleActivations a = command(Side::Right, 10, 5);
+  const FickAngles q{-0.15, 0.08, 0.01};
+  const Vec3 w(0.5, -1.0, 0.2);
+  const PlantTorque t = compute_plant_torque(eye, q, w, a);
+  for (Muscle m : kAllMuscles) {
+    MuscleActivations ap = a, am = a;
+    ap[m] += 1e-6;
+    am[m] -= 1e-6;
+    const Vec3 fd = (compute_plant_torque(eye, q, w, ap).torque_O - compute_plant_torque(eye, q, w, am).torque_O) / 2e-6;
+    const Vec3 analytic = t.dtension_dactivation[m] * t.moment_arm_O[m];
+    EXPECT_LT((analytic - fd).norm(), 1e-6 * fd.norm() + 1e-12) << muscle_name(m);
+    EXPECT_GT(fd.norm(), 0);
+  }
 }
 
 // Started at the equilibrium of its excitations, the plant stays there: no start-up transient.
@@ -66,11 +95,16 @@ TEST(Dynamics, LongRunSettlesAtTheStaticEquilibrium) {
 }
 
 // With activations frozen and every velocity-dependent force removed, the plant is conservative:
-// kinetic + potential energy stays constant to the integrator's accuracy.
-TEST(Dynamics, FrictionlessPlantConservesEnergy) {
+// kinetic + potential energy stays constant to the integrator's accuracy — for ROS2 (L-stable, so
+// numerically dissipative at large steps) and for Simbody's CPodes.
+class FrictionlessPlant : public ::testing::TestWithParam<IntegratorKind> {};
+INSTANTIATE_TEST_SUITE_P(Dynamics, FrictionlessPlant, ::testing::Values(IntegratorKind::Rosenbrock, IntegratorKind::CPodes),
+                         [](const auto& info) { return std::string(integrator_name(info.param)); });
+TEST_P(FrictionlessPlant, ConservesEnergy) {
   const EyeModel& eye = test::default_model().right;
   const MuscleActivations a = command(Side::Right, 0, 0);
   SimulationOptions o;
+  o.integrator = GetParam();
   o.damped = false;
   o.frozen_activations = true;
   o.accuracy = 1e-7;
@@ -122,14 +156,109 @@ TEST(Dynamics, IntegratorsAgree) {
   p.pulse_width = 0.03;
   const ExcitationFunction u = make_pulse_step(test::default_model().right, test::default_model().left, p);
   std::vector<FickAngles> ends;
-  for (IntegratorKind k : {IntegratorKind::RungeKuttaMerson, IntegratorKind::CPodes}) {
+  for (IntegratorKind k : {IntegratorKind::RungeKuttaMerson, IntegratorKind::CPodes, IntegratorKind::Rosenbrock}) {
     SimulationOptions o;
     o.integrator = k;
     o.accuracy = 1e-6;
     ends.push_back(simulate(test::default_model().right, test::default_model().left, u, 0.2, 100, o).back().right.pose);
   }
-  EXPECT_NEAR(ends[0].h, ends[1].h, deg(0.01));
-  EXPECT_NEAR(ends[0].v, ends[1].v, deg(0.01));
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_NEAR(ends[0].h, ends[k].h, deg(0.01));
+    EXPECT_NEAR(ends[0].v, ends[k].v, deg(0.01));
+  }
+}
+
+// The accuracy claimed for the default integrator (ROS2 at its default 3e-3, docs/model.md): a 10°
+// pulse–step of both eyes, 250 ms at 1 kHz, against Simbody's Runge–Kutta–Merson at 1e-9 with
+// 0.1 ms steps: every pose angle within 0.02°, the angular speed within 1.5 % of the peak.
+TEST(Dynamics, DefaultIntegratorMatchesTightSimbodyReference) {
+  PulseStep p;
+  p.to = GazeDirection{deg(10), 0};
+  p.pulse_width = 0.0766;
+  const ExcitationFunction u = make_pulse_step(test::default_model().right, test::default_model().left, p);
+  SimulationOptions ref;
+  ref.integrator = IntegratorKind::RungeKuttaMerson;
+  ref.accuracy = 1e-9;
+  ref.max_step = 1e-4;
+  const auto R = simulate(test::default_model().right, test::default_model().left, u, 0.25, 1000, ref);
+  const auto X = simulate(test::default_model().right, test::default_model().left, u, 0.25, 1000);
+  ASSERT_EQ(R.size(), X.size());
+  double peak = 0, pose_err = 0, speed_err = 0;
+  for (std::size_t i = 0; i < R.size(); ++i) {
+    for (const auto& [x, r] : {std::pair{&X[i].right, &R[i].right}, std::pair{&X[i].left, &R[i].left}}) {
+      peak = std::max(peak, r->w_OE_O.norm());
+      pose_err = std::max({pose_err, std::abs(x->pose.h - r->pose.h), std::abs(x->pose.v - r->pose.v),
+                           std::abs(x->pose.t - r->pose.t)});
+      speed_err = std::max(speed_err, (x->w_OE_O - r->w_OE_O).norm());
+    }
+  }
+  ASSERT_GT(peak, deg(150));  // it is a saccade
+  EXPECT_LT(pose_err, deg(0.02));
+  EXPECT_LT(speed_err, 0.015 * peak);
+  std::printf("ROS2 vs reference: %.4f deg, %.2f deg/s (%.2f %% of the %.0f deg/s peak)\n", pose_err * 180 / M_PI,
+              speed_err * 180 / M_PI, 100 * speed_err / peak, peak * 180 / M_PI);
+}
+
+// ROS2 reads samples off its dense output, so the output rate does not change the solution: a run
+// sampled at 100 Hz and at 1 kHz agree at the common times (same steps, same interpolant).
+TEST(Dynamics, OutputRateDoesNotChangeTheSolution) {
+  PulseStep p;
+  p.to = GazeDirection{deg(-12), deg(4)};
+  p.pulse_width = 0.08;
+  const ExcitationFunction u = make_pulse_step(test::default_model().right, test::default_model().left, p);
+  const auto slow = simulate(test::default_model().right, test::default_model().left, u, 0.2, 100);
+  const auto fast = simulate(test::default_model().right, test::default_model().left, u, 0.2, 1000);
+  ASSERT_EQ(slow.size(), 21u);
+  for (std::size_t i = 0; i < slow.size(); ++i) {
+    const EyeSample &a = slow[i].left, &b = fast[10 * i].left;
+    EXPECT_NEAR(a.pose.h, b.pose.h, 1e-12) << "t = " << slow[i].time;
+    EXPECT_NEAR(a.pose.v, b.pose.v, 1e-12);
+    EXPECT_NEAR(a.w_OE_O.norm(), b.w_OE_O.norm(), 1e-10);
+    EXPECT_NEAR(a.tension[Muscle::MR], b.tension[Muscle::MR], 1e-10);
+  }
+}
+
+// An excitation jump is located on the input, so no step straddles it: until the jump the eye
+// sits exactly where it started (a straddling step would start it early).
+TEST(Dynamics, NothingMovesBeforeAnExcitationJump) {
+  const MuscleActivations r0 = command(Side::Right, 0, 0), r1 = command(Side::Right, 20, 0);
+  const double t_jump = 0.0123456;
+  const ExcitationFunction u = [&](double t, MuscleActivations& ur, MuscleActivations& ul) {
+    ur = t < t_jump ? r0 : r1;
+    ul = ur;
+  };
+  SimulationOptions o;
+  o.simulate_left = false;
+  Simulation sim(test::default_model().right, test::default_model().left, u, o);
+  const FickAngles q0 = sim.sample().right.pose;
+  ASSERT_TRUE(sim.advance_to(t_jump - 1e-6));
+  EXPECT_NEAR(sim.sample().right.pose.h, q0.h, 1e-12);
+  EXPECT_LT(sim.sample().right.w_OE_O.norm(), 1e-9);
+  ASSERT_TRUE(sim.advance_to(t_jump + 0.01));
+  EXPECT_GT(std::abs(sim.sample().right.pose.h - q0.h), deg(0.2));  // and then it does move
+}
+
+// Replacing the excitation mid-run (the closed-loop API) gives the run whose input switches at
+// that time: the integrator is put back at the switch time, not left past it.
+TEST(Dynamics, SetExcitationTakesEffectAtTheCurrentTime) {
+  const MuscleActivations r0 = command(Side::Right, 0, 0), r1 = command(Side::Right, 15, -5);
+  const MuscleActivations l0 = command(Side::Left, 0, 0), l1 = command(Side::Left, 15, -5);
+  const double t_switch = 0.0507;
+  const ExcitationFunction both = [&](double t, MuscleActivations& ur, MuscleActivations& ul) {
+    ur = t < t_switch ? r0 : r1;
+    ul = t < t_switch ? l0 : l1;
+  };
+  const auto one_run = simulate(test::default_model().right, test::default_model().left, both, 0.3, 10);
+  Simulation sim(test::default_model().right, test::default_model().left, constant(r0, l0));
+  // Let the integrator run ahead with a large step first (steady input), then switch.
+  ASSERT_TRUE(sim.advance_to(0.02));
+  ASSERT_TRUE(sim.advance_to(t_switch));
+  sim.set_excitation(constant(r1, l1));
+  ASSERT_TRUE(sim.advance_to(0.3));
+  const TrajectorySample end = sim.sample();
+  EXPECT_NEAR(end.right.pose.h, one_run.back().right.pose.h, deg(0.02));
+  EXPECT_NEAR(end.right.pose.v, one_run.back().right.pose.v, deg(0.02));
+  EXPECT_NEAR(end.left.pose.h, one_run.back().left.pose.h, deg(0.02));
 }
 
 // A pulse–step saccade whose width is solved lands on its target and stays there, both eyes.

@@ -23,6 +23,7 @@ struct PlantTorque {
   PerMuscle<double> lengthening_speed{};  ///< dL/dt [m/s], negative = shortening
   PerMuscle<double> norm_fiber_length{};
   PerMuscle<double> active_force{};    ///< F_max·k_a·a·f_L·f_V [N]
+  PerMuscle<double> active_force_length{};  ///< f_L at norm_fiber_length
   PerMuscle<Vec3> moment_arm_O{};      ///< torque per unit tension [m], in O
   PerMuscle<double> dtension_dactivation{};  ///< ∂T/∂a [N] (0 where a is clamped)
 };

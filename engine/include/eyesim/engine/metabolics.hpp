@@ -27,6 +27,11 @@ double compute_muscle_mass(const MuscleParameters& muscle, const MetabolicParame
 MetabolicRate compute_metabolic_rate(const MuscleParameters& muscle, const MetabolicParameters& p, double u,
                                      double a, double norm_fiber_length, double fiber_velocity,
                                      double active_fiber_force);
+/// The same with f_L(norm_fiber_length) already known (the plant torque computed it), which saves
+/// the curve evaluations.
+MetabolicRate compute_metabolic_rate(const MuscleParameters& muscle, const MetabolicParameters& p, double u,
+                                     double a, double norm_fiber_length, double fiber_velocity,
+                                     double active_fiber_force, double active_force_length);
 
 /// The rate of a static hold (u = a, zero velocity, no work): m·max(S·A^0.6·h(l~), floor),
 /// with h = h_AM for l~ <= 1 and h_AM·(0.4 + 0.6·f_L(l~)) above. Also the smooth part without the
