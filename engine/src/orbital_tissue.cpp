@@ -9,8 +9,41 @@ double compute_tissue_torque(const OrbitalTissueParameters& p, double e) {
   return p.k_linear * e + p.k_cubic * e * e * e;
 }
 
+Vec3 compute_tissue_damping_torque(const EyeModel& eye, const FickAngles& q, const Vec3& w) {
+  if (eye.tissue.law == TissueLaw::RotationAxis) return -eye.tissue.viscosity * w;
+  const Mat3 J = compute_angular_velocity_jacobian(eye.side, q);
+  const Vec3 qdot = J.inverse() * w;
+  return -eye.tissue.viscosity * J.transpose().inverse() * qdot;
+}
+
+namespace {
+// U = Σ k1·q²/2 + k3·q⁴/4 per Fick angle; torque τ = −J⁻ᵀ·∂U/∂q. The rotation angle is still
+// reported (from the quaternion scalar, as in the isotropic law).
+void fick_coordinate_tissue(const EyeModel& eye, const FickAngles& q, OrbitalTissueLoad& out) {
+  const double k1 = eye.tissue.k_linear, k3 = eye.tissue.k_cubic;
+  const Vec3 qv(q.h, q.v, q.t);
+  out.potential = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double x = qv[k];
+    out.potential += 0.5 * k1 * x * x + 0.25 * k3 * x * x * x * x;
+    out.dU_dq[k] = k1 * x + k3 * x * x * x;
+    out.d2U_dq2(k, k) = k1 + 3 * k3 * x * x;
+  }
+  const Mat3 J = compute_angular_velocity_jacobian(eye.side, q);
+  out.torque_O = -(J.transpose().inverse() * out.dU_dq);
+  out.torque_magnitude = out.torque_O.norm();
+  const double w = std::cos(0.5 * q.h) * std::cos(0.5 * q.v) * std::cos(0.5 * q.t) +
+                   std::sin(0.5 * q.h) * std::sin(0.5 * q.v) * std::sin(0.5 * q.t);
+  out.angle = 2 * std::acos(std::clamp(std::abs(w), 0.0, 1.0));
+}
+}  // namespace
+
 OrbitalTissueLoad compute_orbital_tissue(const EyeModel& eye, const FickAngles& q, const Mat3& R) {
   OrbitalTissueLoad out;
+  if (eye.tissue.law == TissueLaw::FickCoordinates) {
+    fick_coordinate_tissue(eye, q, out);
+    return out;
+  }
   const double ca = std::cos(0.5 * q.h), sa = std::sin(0.5 * q.h);
   const double cb = std::cos(0.5 * q.v), sb = std::sin(0.5 * q.v);
   const double cg = std::cos(0.5 * q.t), sg = std::sin(0.5 * q.t);

@@ -920,8 +920,8 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
     right.muscles[mu] = p;
   }
 
-  // Tissue: the same polynomial on each of the muscled eye's three coordinates becomes eyesim's
-  // isotropic law about the rotation axis (docs/interop.md §Orbital tissue).
+  // Tissue: the same polynomial on each of the muscled eye's three coordinates is eyesim's
+  // TissueLaw::FickCoordinates, applied as in the file (docs/interop.md §Orbital tissue).
   const OsimCoordinateMap& map = out.coordinates.front();
   for (const auto& [coord, t] : tissue) {
     if (std::find(map.names.begin(), map.names.end(), coord) == map.names.end())
@@ -947,13 +947,13 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
     }
     if (fick[0].linear < 0 || fick[0].cubic < 0 || fick[0].viscous < 0)
       fail(fick[0].sources.front(), "tissue force must restore and damp (stiffness, cubic and viscosity >= 0)");
+    right.tissue.law = TissueLaw::FickCoordinates;
     right.tissue.k_linear = fick[0].linear;
     right.tissue.k_cubic = fick[0].cubic;
     right.tissue.viscosity = fick[0].viscous;
-    model.notes.push_back("orbital tissue: the file's per-coordinate law tau = -" + fmt(fick[0].linear) + " q - " +
+    model.notes.push_back("orbital tissue: the file's per-coordinate law Q = -" + fmt(fick[0].linear) + " q - " +
                           fmt(fick[0].cubic) + " q^3 - " + fmt(fick[0].viscous) +
-                          " qdot is applied about the rotation axis: equal for a rotation about one axis, larger off the "
-                          "axes (docs/interop.md, Orbital tissue)");
+                          " qdot on each Fick angle (eyesim's fick_coordinates tissue law)");
   } else {
     model.notes.push_back("no orbital tissue in the file: the globe is held by its muscles alone");
   }

@@ -151,10 +151,12 @@ TEST(OsimImport, PathPointsGoThroughTheFrameFunction) {
 }
 
 // Tissue: v1's SpringGeneralizedForce (linear, no viscosity) and v4's polynomial expression
-// -0.002225*q-34.5297*0.0001*q^3-1*0.002*qdot become k_linear, k_cubic, viscosity.
-TEST(OsimImport, TissueForcesBecomeTheIsotropicLaw) {
+// -0.002225*q-34.5297*0.0001*q^3-1*0.002*qdot become k_linear, k_cubic, viscosity of the
+// per-Fick-coordinate law.
+TEST(OsimImport, TissueForcesBecomeTheFickCoordinateLaw) {
   constexpr double kRounding = 1e-18;  // N·m/rad; products of decimal literals
   const OrbitalTissueParameters v4 = import_osim_file(kV4).model.right.tissue;
+  EXPECT_EQ(v4.law, TissueLaw::FickCoordinates);
   EXPECT_NEAR(v4.k_linear, 0.002225, kRounding);
   EXPECT_NEAR(v4.k_cubic, 34.5297 * 0.0001, kRounding);
   EXPECT_NEAR(v4.viscosity, 0.002, kRounding);
@@ -165,24 +167,30 @@ TEST(OsimImport, TissueForcesBecomeTheIsotropicLaw) {
   EXPECT_EQ(import_osim_file(kV4).model.left.tissue.k_linear, v4.k_linear);  // the mirror eye's
 }
 
-// The file applies -k·q - k3·q^3 to each Fick coordinate; eyesim applies k·e + k3·e^3 about the
-// rotation axis. For a rotation about one axis from primary (here 20 deg horizontal, and 20 deg
-// vertical) the generalized forces are the same; at UPAT's oblique final pose (14.9, -14.9 deg)
-// ours are 8.8 % larger and gain a torsional part (docs/interop.md, Orbital tissue).
-TEST(OsimImport, TissueLawsAgreeOnSingleAxisRotations) {
+// The file applies -k·q - k3·q^3 - c·qdot to each Fick coordinate, and so does the imported model:
+// at UPAT's oblique final pose (14.9, -14.9 deg) the generalized forces equal the file's
+// expression per coordinate, with no cross-talk into torsion; the torque is J^-T of them (its
+// power against any angular velocity equals Q·qdot); the damping likewise. The isotropic law
+// (seed eq. 3) would give 8.8 % more in h and v there and a torsional part.
+TEST(OsimImport, TissueLawIsTheFilesPerCoordinateLaw) {
   const EyeModel& eye = import_osim_file(kV4).model.right;
   const OrbitalTissueParameters& k = eye.tissue;
   auto file_force = [&](double q) { return -k.k_linear * q - k.k_cubic * q * q * q; };
   constexpr double kForceTolerance = 1e-15;  // N·m, rounding of ~1e-4 N·m forces
-  const double q = 20.0 * 3.14159265358979323846 / 180.0;
-  const OrbitalTissueLoad h = compute_orbital_tissue(eye, FickAngles{q, 0, 0});
-  EXPECT_NEAR(-h.dU_dq[0], file_force(q), kForceTolerance);
-  EXPECT_NEAR(h.dU_dq[1], 0, kForceTolerance);
-  const OrbitalTissueLoad v = compute_orbital_tissue(eye, FickAngles{0, q, 0});
-  EXPECT_NEAR(-v.dU_dq[1], file_force(q), kForceTolerance);
-  const OrbitalTissueLoad oblique = compute_orbital_tissue(eye, FickAngles{0.26037779, -0.26047792, -0.00100633});
-  EXPECT_NEAR(-oblique.dU_dq[0] / file_force(0.26037779), 1.088, 0.001);
-  EXPECT_GT(std::abs(oblique.dU_dq[2]), 5e-5);  // N·m: a torsional load the file does not have
+  const FickAngles q{0.26037779, -0.26047792, -0.00100633};
+  const OrbitalTissueLoad load = compute_orbital_tissue(eye, q);
+  EXPECT_NEAR(-load.dU_dq[0], file_force(q.h), kForceTolerance);
+  EXPECT_NEAR(-load.dU_dq[1], file_force(q.v), kForceTolerance);
+  EXPECT_NEAR(-load.dU_dq[2], file_force(q.t), kForceTolerance);
+  const Mat3 J = compute_angular_velocity_jacobian(eye.side, q);
+  const Vec3 qdot(0.3, -0.7, 0.2), w = J * qdot;
+  EXPECT_NEAR(load.torque_O.dot(w), -load.dU_dq.dot(qdot), 1e-17);
+  EXPECT_NEAR(compute_tissue_damping_torque(eye, q, w).dot(w), -k.viscosity * qdot.squaredNorm(), 1e-17);
+  EyeModel isotropic = eye;
+  isotropic.tissue.law = TissueLaw::RotationAxis;
+  const OrbitalTissueLoad iso = compute_orbital_tissue(isotropic, q);
+  EXPECT_NEAR(iso.dU_dq[0] / load.dU_dq[0], 1.088, 0.001);
+  EXPECT_GT(std::abs(iso.dU_dq[2]), 5e-5);
 }
 
 // v4's left eye follows the right by three CoordinateCouplerConstraints l_q = r_q. In anatomical

@@ -43,9 +43,19 @@ struct MuscleParameters {
   MuscleCurves curves;  ///< derived from the four parameter sets above
 };
 
-/// Passive orbital tissue (seed eq. 3 with the cubic term): restoring torque of magnitude
-/// k_linear·e + k_cubic·e³ about the rotation axis, e = rotation angle from primary [rad].
+/// How the tissue's polynomial is applied (docs/model.md §Orbital tissue).
+enum class TissueLaw {
+  /// Seed eq. 3: a torque of magnitude k_linear·e + k_cubic·e³ about the rotation axis (e = the
+  /// rotation angle from primary), viscous torque −c·ω. Isotropic; eyesim's own models.
+  RotationAxis,
+  /// The OpenSim eye models' form (UPAT's ExpressionBasedCoordinateForce): on each Fick coordinate
+  /// q_k a generalized force −(k_linear·q_k + k_cubic·q_k³) − c·q̇_k. Imported from .osim files.
+  FickCoordinates,
+};
+
+/// Passive orbital tissue (seed eq. 3 with the cubic term).
 struct OrbitalTissueParameters {
+  TissueLaw law = TissueLaw::RotationAxis;
   double k_linear = 0;   ///< [N·m/rad]
   double k_cubic = 0;    ///< [N·m/rad³]
   double viscosity = 0;  ///< [N·m·s/rad], used by dynamics only
