@@ -10,6 +10,8 @@
 #include "eyesim/clinical/patient_eyes.hpp"
 #include "eyesim/engine/atomic_file.hpp"
 #include "eyesim/engine/excitation.hpp"
+#include "eyesim/engine/storage_excitation.hpp"
+#include "eyesim/engine/storage_file.hpp"
 #include "eyesim/engine/units.hpp"
 #include "eyesim/reports/plots.hpp"
 #include "output.hpp"
@@ -21,7 +23,8 @@ using units::deg_to_rad;
 using units::rad_to_deg;
 
 constexpr const char* kHelp = R"(Usage: eyesim simulate (--saccade AZ,EL | --pursuit AZ,EL | --steps FILE | --sequence fig8|fig9 |
-                        --hold AZ,EL | --firing-rate FILE) [--speed DPS]
+                        --hold AZ,EL | --firing-rate FILE | --excitations FILE.sto |
+                        --activations FILE.sto) [--initial-state FILE.sto] [--speed DPS]
                        [--from AZ,EL] [--eyes both|right|left] [--duration S] [--rate HZ]
                        [--noise SIGMA] [--noise-cutoff HZ] [--seed N] [--accuracy A]
                        [--integrator ros2|cpodes|rkm|see2] [--model NAME|FILE | --patient P [--scenario S]]
@@ -43,6 +46,12 @@ settled at the first command.
   --firing-rate F   the seed's protocol: CSV "time_s,rate_hz" of the right LR's motoneuron, turned
                     into activation by eq. 7, (rate - 200 Hz)/400 Hz; every other muscle at 0.05
                     (data/firing-rates/lr-13deg.csv and lr-22deg.csv ship with eyesim)
+  --excitations F   OpenSim storage file of muscle excitations over time (interpolated linearly):
+                    columns named as the .osim model's muscles (e.g. r_Lateral_Rectus) or
+                    right_LR ... left_IO; an eye without columns gets the other eye's (conjugate)
+  --activations F   the same for activations, applied directly (no activation dynamics; ros2)
+  --initial-state F start from the first row of a states .sto (pose and activations, at rest)
+                    instead of settled at the first command
   --patient P       move a patient's eyes (file or example id; --scenario adds a surgical plan):
                     each eye gets the commands of its healthy reference routed through its palsy,
                     Duane or INO innervation, as in the Hess procedure
@@ -59,6 +68,8 @@ settled at the first command.
   --plot FILE       also draw the run (pose, angular speed, activations against time, as in the
                     paper's Figs. 8-10); the extension picks SVG, PNG or PDF
 
+With a .osim model, --format sto names the columns as OpenSim does (<joint>/<coordinate>/value and
+/speed in rad, <muscle>/activation; inDegrees=no), so OpenSim loads the trajectory as states.
 CSV columns: time_s, then per eye <eye>_h_deg, <eye>_v_deg, <eye>_t_deg, <eye>_speed_dps,
 <eye>_<M>_activation, <eye>_<M>_tension_g (M = LR, MR, SR, IR, SO, IO), <eye>_metabolic_W.
 Exit codes: 0 ok; 1 the integrator failed (stderr says at what time); 2 bad input.
@@ -113,7 +124,7 @@ double positive_option(const Args& args, const std::string& name, double fallbac
 }
 
 std::string describe_input(const Args& args) {
-  for (const char* o : {"--saccade", "--pursuit", "--steps", "--sequence", "--hold", "--firing-rate"})
+  for (const char* o : {"--saccade", "--pursuit", "--steps", "--sequence", "--hold", "--firing-rate", "--excitations", "--activations"})
     if (const auto v = args.value(o)) {
       std::string d = std::string(o) + " " + *v;
       if (std::string(o) == "--saccade" || std::string(o) == "--pursuit")
@@ -125,11 +136,54 @@ std::string describe_input(const Args& args) {
   return "";
 }
 
+// The trajectory as OpenSim states: per eye with OpenSim names, "<joint>/<coordinate>/value" and
+// "/speed" [rad, rad/s] and "<muscle>/activation"; eyesim's names for what the file did not name,
+// and eyesim's tension and metabolic columns after them.
+StorageTable opensim_states_table(const std::vector<TrajectorySample>& traj,
+                                  const std::vector<std::pair<Side, const char*>>& sides, const OculomotorModel& model) {
+  StorageTable t;
+  t.name = "states";
+  t.in_degrees = false;
+  t.labels = {"time"};
+  for (const auto& [side, eye] : sides) {
+    const OpenSimNames& n = model.opensim_names[side == Side::Right ? 0 : 1];
+    for (int k = 0; k < 3; ++k) {
+      const std::string base = n.joint.empty() ? std::string(eye) + "_" + "hvt"[k] : n.joint + "/" + n.coordinates[k];
+      t.labels.push_back(base + (n.joint.empty() ? "_rad" : "/value"));
+      t.labels.push_back(base + (n.joint.empty() ? "_rad_per_s" : "/speed"));
+    }
+    for (Muscle m : kAllMuscles)
+      t.labels.push_back(n.muscles[m].empty() ? std::string(eye) + "_" + std::string(muscle_name(m)) + "_activation"
+                                              : n.muscles[m] + "/activation");
+    for (Muscle m : kAllMuscles) t.labels.push_back(std::string(eye) + "_" + std::string(muscle_name(m)) + "_tension_g");
+    t.labels.push_back(std::string(eye) + "_metabolic_W");
+  }
+  for (const TrajectorySample& s : traj) {
+    std::vector<double> row{s.time};
+    for (const auto& [side, eye] : sides) {
+      const OpenSimNames& n = model.opensim_names[side == Side::Right ? 0 : 1];
+      const EyeSample& e = side == Side::Right ? s.right : s.left;
+      const Vec3 qdot = compute_angular_velocity_jacobian(side, e.pose).inverse() * e.w_OE_O;
+      const double q[3] = {e.pose.h, e.pose.v, e.pose.t};
+      for (int k = 0; k < 3; ++k) {
+        const double scale = n.joint.empty() ? 1.0 : n.coordinate_scale[k];  // Fick = scale · file
+        row.push_back(q[k] / scale);
+        row.push_back(qdot[k] / scale);
+      }
+      for (Muscle m : kAllMuscles) row.push_back(e.activation[m]);
+      for (Muscle m : kAllMuscles) row.push_back(units::N_to_gf(e.tension[m]));
+      row.push_back(e.metabolic_rate);
+    }
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
 }  // namespace
 
 int run_simulate(const Argv& argv) {
   const Args args(argv,
-                  {"--saccade", "--pursuit", "--speed", "--steps", "--sequence", "--hold", "--firing-rate", "--distance", "--from", "--eyes", "--duration", "--rate", "--noise",
+                  {"--saccade", "--pursuit", "--speed", "--steps", "--sequence", "--hold", "--firing-rate", "--excitations", "--activations", "--initial-state", "--distance", "--from", "--eyes", "--duration", "--rate", "--noise",
                    "--noise-cutoff", "--seed", "--accuracy", "--integrator", "--model", "--patient", "--scenario", "--format", "-o", "--plot"},
                   {});
   if (args.flag("--help")) {
@@ -138,9 +192,11 @@ int run_simulate(const Argv& argv) {
   }
   if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
   const int inputs = !!args.value("--saccade") + !!args.value("--pursuit") + !!args.value("--steps") + !!args.value("--sequence") +
-                     !!args.value("--hold") + !!args.value("--firing-rate");
+                     !!args.value("--hold") + !!args.value("--firing-rate") + !!args.value("--excitations") +
+                     !!args.value("--activations");
   if (inputs != 1)
-    throw InputError("--saccade", "give exactly one of --saccade, --pursuit, --steps, --sequence, --hold, --firing-rate");
+    throw InputError("--saccade", "give exactly one of --saccade, --pursuit, --steps, --sequence, --hold, --firing-rate, "
+                                  "--excitations, --activations");
   if (args.value("--speed") && !args.value("--pursuit")) throw InputError("--speed", "needs --pursuit");
   const std::string format = args.value_or("--format", "csv");
   if (format != "csv" && format != "json" && format != "sto") throw InputError("--format", "must be csv, json or sto");
@@ -158,6 +214,10 @@ int run_simulate(const Argv& argv) {
   else if (integ == "see2") so.integrator = IntegratorKind::SemiExplicitEuler2;
   else throw InputError("--integrator", "must be ros2, cpodes, rkm or see2");
   so.accuracy = positive_option(args, "--accuracy", default_accuracy(so.integrator), 1e-9, 1e-2);
+  if (args.value("--activations") && so.integrator != IntegratorKind::Rosenbrock)
+    throw InputError("--activations", "prescribed activations need --integrator ros2 (Simbody's plant integrates them)");
+  if (args.value("--activations") && args.value("--patient"))
+    throw InputError("--activations", "cannot be combined with --patient (a patient's innervation acts on excitations)");
   const double rate = positive_option(args, "--rate", 1000, 1, 20000);
   // `model` generates the commands; the plant is `model` too, or with --patient the patient's eyes,
   // driven by the commands of their healthy reference eyes routed through each eye's innervation
@@ -182,6 +242,16 @@ int run_simulate(const Argv& argv) {
     p.pulse_width = solve_pulse_width(model.right, p, law);
     std::fprintf(stderr, "simulate: pulse %.1f ms\n", p.pulse_width * 1e3);
     u = make_pulse_step(model.right, model.left, p, law);
+  } else if (const auto x = args.value("--excitations") ? args.value("--excitations") : args.value("--activations")) {
+    const bool prescribed = !!args.value("--activations");
+    const std::string option = prescribed ? "--activations" : "--excitations";
+    const StorageTable table = read_storage_file(*x);
+    const StorageMuscleColumns cols =
+        find_storage_muscle_columns(table, model, prescribed ? "activation" : "excitation", option + " " + *x);
+    for (const std::string& note : cols.notes) std::fprintf(stderr, "simulate: %s\n", note.c_str());
+    u = make_storage_excitation(table, cols, option + " " + *x);
+    so.prescribed_activations = prescribed;
+    duration = table.rows.back()[0];
   } else if (const auto f = args.value("--firing-rate")) {
     const FiringRateProfile profile = load_firing_rate_csv(*f);
     u = make_firing_rate_input(profile);
@@ -209,6 +279,15 @@ int run_simulate(const Argv& argv) {
     u = add_activation_noise(u, sigma, cutoff, static_cast<unsigned>(seed), duration);
   }
 
+  if (const auto f = args.value("--initial-state")) {
+    const StorageInitialState start = read_storage_initial_state(read_storage_file(*f), model, "--initial-state " + *f);
+    if (!start.pose[0] && !start.pose[1]) throw InputError("--initial-state", *f + " has no coordinate columns");
+    // An eye without columns starts as the mirror image of the other (conjugate).
+    so.initial_pose_right = start.pose[0] ? start.pose[0] : start.pose[1];
+    so.initial_pose_left = start.pose[1] ? start.pose[1] : start.pose[0];
+    so.initial_activation_right = start.activation[0];
+    so.initial_activation_left = start.activation[1];
+  }
   if (patient)
     u = [base = std::move(u), &eyes = *patient](double t, MuscleActivations& r, MuscleActivations& l) {
       base(t, r, l);
@@ -252,7 +331,10 @@ int run_simulate(const Argv& argv) {
   };
   std::string out;
   char buf[64];
-  if (format == "json") {
+  const bool opensim_sto = format == "sto" && (!model.opensim_names[0].joint.empty() || !model.opensim_names[1].joint.empty());
+  if (opensim_sto) {
+    out = write_storage(opensim_states_table(traj, sides, model));
+  } else if (format == "json") {
     nlohmann::json j = {{"model", model.name}, {"columns", columns}, {"rows", nlohmann::json::array()}};
     for (const auto& s : traj) j["rows"].push_back(values(s));
     out = j.dump() + "\n";

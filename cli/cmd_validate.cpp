@@ -5,6 +5,7 @@
 #include "eyesim/clinical/validation.hpp"
 #include "eyesim/engine/atomic_file.hpp"
 #include "eyesim/engine/main_sequence.hpp"
+#include "eyesim/engine/opensim_replay.hpp"
 #include "eyesim/engine/validation.hpp"
 #include "eyesim/reports/plots.hpp"
 #include "output.hpp"
@@ -15,7 +16,8 @@ namespace {
 constexpr const char* kHelp = R"(Usage: eyesim validate [--model NAME|FILE] [--json] [--main-sequence-plot FILE.svg|png|pdf]
 
 Runs every validation check that exists and prints one row per check: the quantity, our
-value, the reference value with its source, the tolerance and pass/fail.
+value, the reference value with its source, the tolerance and pass/fail. The OpenSim
+cross-check (the UPAT v4 model replaying OpenSim 4.0's run) is always included.
 --main-sequence-plot FILE simulates 5, 10, 15, 20 and 30 deg saccades and draws their peak
 velocity and duration against amplitude over the human normative band; the extension picks SVG, PNG or PDF.
 Exit codes: 0 all pass, 1 at least one fails, 2 bad input.
@@ -40,6 +42,9 @@ int run_validate(const Argv& argv) {
     const std::vector<ValidationRow> clinical = clinical::run_clinical_validation();
     rows.insert(rows.end(), clinical.begin(), clinical.end());
   }
+  // The OpenSim cross-check runs on its own model (UPAT v4, compiled in), whatever --model says.
+  const std::vector<ValidationRow> opensim = run_opensim_crosscheck();
+  rows.insert(rows.end(), opensim.begin(), opensim.end());
   if (plot_path) {
     std::fprintf(stderr, "validate: simulating the main sequence for the plot...\n");
     std::vector<reports::MainSequencePoint> points;

@@ -2,6 +2,13 @@ file(GLOB EYESIM_MODEL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/model
 set(EMBEDDED_MODELS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_models.cpp)
 eyesim_embed_files(OUT ${EMBEDDED_MODELS_CPP} HEADER embedded_models.hpp FUNCTION embedded_model_files COMMENT "Embedding model files" FILES ${EYESIM_MODEL_FILES})
 
+set(EMBEDDED_REFERENCE_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_reference.cpp)
+set(UPAT_DIR ${PROJECT_SOURCE_DIR}/data/upat)
+eyesim_embed_files(OUT ${EMBEDDED_REFERENCE_CPP} HEADER embedded_reference.hpp FUNCTION embedded_reference_files
+  COMMENT "Embedding the UPAT OpenSim reference run"
+  FILES ${UPAT_DIR}/UPAT_Eye_Model_Passive_Pulleys_v4.osim ${UPAT_DIR}/UPAT_Eye_Model_Passive_Pulleys_v4_Controls_v4.sto
+        ${UPAT_DIR}/UPAT_Eye_Model_Passive_Pulleys_v4_States_v4.sto)
+
 configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 
 add_library(eyesim_engine
@@ -26,11 +33,14 @@ add_library(eyesim_engine
   src/plant_torque.cpp
   src/dynamics.cpp
   src/excitation.cpp
+  src/storage_excitation.cpp
+  src/opensim_replay.cpp
   src/main_sequence.cpp
   src/simbody_plant.cpp
   src/rosenbrock_plant.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
-  ${EMBEDDED_MODELS_CPP})
+  ${EMBEDDED_MODELS_CPP}
+  ${EMBEDDED_REFERENCE_CPP})
 target_include_directories(eyesim_engine
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

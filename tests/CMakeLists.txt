@@ -16,7 +16,8 @@ add_executable(engine_unit_tests
   unit/engine/osim_import_test.cpp
   unit/engine/innervation_test.cpp
   unit/engine/metabolics_test.cpp
-  unit/engine/dynamics_test.cpp)
+  unit/engine/dynamics_test.cpp
+  unit/engine/storage_excitation_test.cpp)
 target_include_directories(engine_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(engine_unit_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(engine_unit_tests PRIVATE eyesim_engine nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -27,7 +28,8 @@ add_executable(validation_tests
   validation/engine_validation_test.cpp
   validation/upat_geometry_test.cpp
   validation/innervation_validation_test.cpp
-  validation/dynamics_validation_test.cpp)
+  validation/dynamics_validation_test.cpp
+  validation/opensim_crosscheck_test.cpp)
 target_include_directories(validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(validation_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(validation_tests PRIVATE eyesim_engine GTest::gtest_main)

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "eyesim/engine/dynamics.hpp"
 #include "eyesim/engine/metabolics.hpp"
@@ -67,11 +68,20 @@ Simulation::Simulation(const EyeModel& right, const EyeModel& left, ExcitationFu
   }
   Impl* self = &im;
   const bool damped = options.damped, frozen = options.frozen_activations;
+  std::vector<MuscleActivations> a_start;
+  for (const EyeModel* eye : im.eyes) {
+    const bool right_eye = eye->side == Side::Right;
+    const std::optional<MuscleActivations>& given = right_eye ? options.initial_activation_right : options.initial_activation_left;
+    a_start.push_back(given && !options.prescribed_activations ? *given : (right_eye ? ur : ul));
+  }
+  if (options.prescribed_activations && options.integrator != IntegratorKind::Rosenbrock)
+    throw std::invalid_argument("prescribed activations need the ros2 integrator (Simbody's plant integrates them)");
   if (options.integrator == IntegratorKind::Rosenbrock) {
     detail::RosenbrockSetup rs;
     rs.eyes = im.eyes;
     rs.q_start = q_start;
-    for (const EyeModel* eye : im.eyes) rs.a_start.push_back(eye->side == Side::Right ? ur : ul);
+    rs.a_start = a_start;
+    rs.prescribed_activations = options.prescribed_activations;
     rs.excitation = [self](double t, int e, MuscleActivations& u) {
       MuscleActivations r, l;
       self->excitations(t, r, l);
@@ -88,14 +98,13 @@ Simulation::Simulation(const EyeModel& right, const EyeModel& left, ExcitationFu
   setup.num_eyes = static_cast<int>(im.eyes.size());
   for (int e = 0; e < setup.num_eyes; ++e) {
     const EyeModel& eye = *im.eyes[e];
-    const MuscleActivations& u = eye.side == Side::Right ? ur : ul;
     setup.centre[e] = {eye.side == Side::Right ? 0.031 : -0.031, 0, 0};
     setup.mass[e] = eye.globe_mass;
     setup.radius[e] = eye.globe_radius;
     const Mat3 R = compute_R_OE(eye.side, q_start[e]);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) setup.R_start[e][3 * i + j] = R(i, j);
-    for (int k = 0; k < kNumMuscles; ++k) setup.a_start[e][k] = u.values[k];
+    for (int k = 0; k < kNumMuscles; ++k) setup.a_start[e][k] = a_start[e].values[k];
   }
   setup.torque = [self, damped](int e, const double* R, const double* w, const double* a, double* out) {
     const EyeModel& eye = *self->eyes[e];

@@ -1025,6 +1025,13 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
   model.notes.push_back("the " + std::string(side_name(other_side(side))) + " eye is the mirror image of the " +
                         std::string(side_name(side)) + " eye, whose muscles the file defines");
   for (const auto& w : out.warnings) model.notes.push_back("osim: " + w);
+  for (const OsimCoordinateMap& cm : out.coordinates) {
+    OpenSimNames& names = model.opensim_names[cm.side == Side::Right ? 0 : 1];
+    names.joint = cm.joint;
+    names.coordinates = cm.names;
+    names.coordinate_scale = cm.scale;
+  }
+  model.opensim_names[side == Side::Right ? 0 : 1].muscles = out.muscle_names;
   return out;
 }
 

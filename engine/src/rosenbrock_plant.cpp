@@ -116,8 +116,11 @@ void RosenbrockPlant::evaluate(const EyeState& s, double t, const double* x, dou
   const EyeModel& eye = *s.eye;
   const FickAngles q{x[0], x[1], x[2]};
   const Vec3 w(x[3], x[4], x[5]);
+  MuscleActivations u;
+  setup_.excitation(t, s.index, u);
+  if (u_out) *u_out = u;
   MuscleActivations a;
-  for (int k = 0; k < kNumMuscles; ++k) a.values[k] = x[6 + k];
+  for (int k = 0; k < kNumMuscles; ++k) a.values[k] = setup_.prescribed_activations ? u.values[k] : x[6 + k];
   const Vec3 qdot = compute_angular_velocity_jacobian(eye.side, q).inverse() * w;
   PlantTorque local;
   PlantTorque& torque = pt ? *pt : local;
@@ -127,11 +130,10 @@ void RosenbrockPlant::evaluate(const EyeState& s, double t, const double* x, dou
     f[i] = qdot[i];
     f[3 + i] = wdot[i];
   }
-  MuscleActivations u;
-  setup_.excitation(t, s.index, u);
-  if (u_out) *u_out = u;
   for (int k = 0; k < kNumMuscles; ++k)
-    f[6 + k] = setup_.frozen_activations ? 0.0 : compute_activation_rate(eye, u.values[k], a.values[k]);
+    f[6 + k] = setup_.frozen_activations || setup_.prescribed_activations
+                   ? 0.0
+                   : compute_activation_rate(eye, u.values[k], a.values[k]);
 }
 
 // Forward differences in q and ω (the activation rows do not depend on them: zero by construction).
@@ -153,6 +155,7 @@ void RosenbrockPlant::refresh_jacobian(EyeState& s) {
 // ∂ω̇/∂a_m = (∂T_m/∂a)·m_m/I and ∂ȧ_m/∂a_m, from the evaluation at the current state.
 void RosenbrockPlant::update_activation_columns(EyeState& s) {
   s.J.rightCols<6>().setZero();
+  if (setup_.prescribed_activations) return;  // the a entries of the state are not used
   for (Muscle m : kAllMuscles) {
     const int k = static_cast<int>(m);
     s.J.block<3, 1>(3, 6 + k) = s.torque.dtension_dactivation[m] * s.torque.moment_arm_O[m] / s.inertia;
@@ -195,6 +198,7 @@ bool RosenbrockPlant::step(EyeState& s) {
   s.f_prev = s.f;
   s.t += h;
   s.x = x_new;
+  if (setup_.prescribed_activations) s.x.tail<6>().setZero();
   evaluate(s, s.t, s.x.data(), s.f.data(), &s.torque, &s.u);
   ++s.steps;
   ++s.jacobian_age;
@@ -270,6 +274,10 @@ void RosenbrockPlant::read(int e, FickAngles& q, Vec3& w, MuscleActivations& a) 
   state_at(eyes_[e], time_, x.data());
   q = FickAngles{x[0], x[1], x[2]};
   w = x.segment<3>(3);
+  if (setup_.prescribed_activations) {
+    setup_.excitation(time_, e, a);
+    return;
+  }
   for (int k = 0; k < kNumMuscles; ++k) a.values[k] = x[6 + k];
 }
 

@@ -28,6 +28,7 @@ struct RosenbrockSetup {
   std::function<void(double t, int e, MuscleActivations& u)> excitation;
   bool damped = true;
   bool frozen_activations = false;
+  bool prescribed_activations = false;  // `excitation` gives a(t) itself: activations are not integrated
   double accuracy = 1e-4;   // relative tolerance; absolute ones scale with it (rosenbrock_plant.cpp)
   double max_step = 2e-3;   // [s]
 };

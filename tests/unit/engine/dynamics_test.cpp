@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -236,6 +237,40 @@ TEST(Dynamics, NothingMovesBeforeAnExcitationJump) {
   EXPECT_LT(sim.sample().right.w_OE_O.norm(), 1e-9);
   ASSERT_TRUE(sim.advance_to(t_jump + 0.01));
   EXPECT_GT(std::abs(sim.sample().right.pose.h - q0.h), deg(0.2));  // and then it does move
+}
+
+// Prescribed activations isolate the mechanics: feeding a run's own activations (sampled at 1 kHz,
+// interpolated linearly) back as prescribed activations reproduces its pose; Simbody's plant,
+// which integrates activations as states, refuses them.
+TEST(Dynamics, PrescribedActivationsReproduceTheRunTheyCameFrom) {
+  PulseStep p;
+  p.to = GazeDirection{deg(8), deg(-6)};
+  p.pulse_width = 0.06;
+  const ExcitationFunction u = make_pulse_step(test::default_model().right, test::default_model().left, p);
+  const auto run = simulate(test::default_model().right, test::default_model().left, u, 0.2, 1000);
+  const ExcitationFunction activations = [&run](double t, MuscleActivations& r, MuscleActivations& l) {
+    const double x = std::clamp(t * 1000.0, 0.0, static_cast<double>(run.size() - 1));
+    const std::size_t i = std::min(static_cast<std::size_t>(x), run.size() - 2);
+    const double f = x - static_cast<double>(i);
+    for (Muscle m : kAllMuscles) {
+      r[m] = (1 - f) * run[i].right.activation[m] + f * run[i + 1].right.activation[m];
+      l[m] = (1 - f) * run[i].left.activation[m] + f * run[i + 1].left.activation[m];
+    }
+  };
+  SimulationOptions o;
+  o.prescribed_activations = true;
+  const auto replay = simulate(test::default_model().right, test::default_model().left, activations, 0.2, 1000, o);
+  ASSERT_EQ(replay.size(), run.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < run.size(); ++i) {
+    worst = std::max({worst, std::abs(replay[i].right.pose.h - run[i].right.pose.h),
+                      std::abs(replay[i].left.pose.v - run[i].left.pose.v)});
+    EXPECT_NEAR(replay[i].right.activation[Muscle::LR], run[i].right.activation[Muscle::LR], 1e-12);
+  }
+  EXPECT_GT(std::abs(run.back().right.pose.h - run.front().right.pose.h), deg(5));
+  EXPECT_LT(worst, deg(0.05));
+  o.integrator = IntegratorKind::CPodes;
+  EXPECT_THROW(Simulation(test::default_model().right, test::default_model().left, activations, o), std::invalid_argument);
 }
 
 // Replacing the excitation mid-run (the closed-loop API) gives the run whose input switches at

@@ -66,6 +66,14 @@ struct SimulationOptions {
   bool frozen_activations = false;  ///< true: activations stay at their initial values
   /// Start here (at rest) instead of at the equilibrium of the initial excitations.
   std::optional<FickAngles> initial_pose_right, initial_pose_left;
+  /// Start with these activations instead of the excitations at t = 0 (e.g. a replayed OpenSim
+  /// run that starts from its own initial state). The pose is still the equilibrium of the
+  /// initial excitations unless initial_pose_* is given.
+  std::optional<MuscleActivations> initial_activation_right, initial_activation_left;
+  /// The excitation function gives the activations themselves: no activation dynamics (OpenSim's
+  /// "prescribed activations", the mechanics alone). ROS2 only: Simbody's plant carries the
+  /// activations as states, so Simulation throws std::invalid_argument with another integrator.
+  bool prescribed_activations = false;
 };
 
 /// One eye at one instant.

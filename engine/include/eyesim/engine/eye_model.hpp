@@ -2,6 +2,7 @@
 /// The immutable parameters of the oculomotor plant (DESIGN.md §1, STYLE.md §2): plain data,
 /// loaded from a model file (model_io.hpp), SI units inside, one EyeModel per eye. A clinical edit
 /// is a function from model to model; solvers take `const EyeModel&` and keep no state.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,15 @@ struct EyeModel {
   const MuscleParameters& muscle(Muscle m) const { return muscles[m]; }
 };
 
+/// The names an OpenSim model file gives one eye's joint, coordinates and muscles (empty for
+/// eyesim's own model files). Fick angle k = coordinate_scale[k] · file coordinate k (±1).
+struct OpenSimNames {
+  std::string joint;                          ///< e.g. "Right_Eye_Joint"
+  std::array<std::string, 3> coordinates;     ///< for h, v, t, e.g. "r_eye_add_abd"
+  std::array<double, 3> coordinate_scale{1, 1, 1};
+  PerMuscle<std::string> muscles;             ///< e.g. "r_Lateral_Rectus"; empty if the file has none
+};
+
 /// Both eyes and the head geometry, as loaded from one model file.
 struct OculomotorModel {
   std::string name;         ///< e.g. "openeyesim-2016"
@@ -97,6 +107,9 @@ struct OculomotorModel {
   /// Whole path lengths at primary position as published with the model [m] (the seed's Table 1
   /// "Length" row); NaN where the file has none. Reference data for validation, never physics.
   PerMuscle<double> published_path_length;
+  /// Set when the model came from a .osim file: names for storage-file columns (index 0 right,
+  /// 1 left eye), so that trajectories written for it load in OpenSim.
+  std::array<OpenSimNames, 2> opensim_names;
 
   const EyeModel& eye(Side s) const { return s == Side::Right ? right : left; }
   /// Position of the eye's globe centre (origin of its O frame) in H [m].
