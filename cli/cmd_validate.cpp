@@ -6,6 +6,7 @@
 #include "eyesim/engine/atomic_file.hpp"
 #include "eyesim/engine/main_sequence.hpp"
 #include "eyesim/engine/opensim_replay.hpp"
+#include "eyesim/engine/units.hpp"
 #include "eyesim/engine/validation.hpp"
 #include "eyesim/reports/plots.hpp"
 #include "output.hpp"
@@ -14,19 +15,21 @@ namespace eyesim::cli {
 namespace {
 
 constexpr const char* kHelp = R"(Usage: eyesim validate [--model NAME|FILE] [--json] [--main-sequence-plot FILE.svg|png|pdf]
+                       [--opensim-plot FILE.svg|png|pdf]
 
 Runs every validation check that exists and prints one row per check: the quantity, our
 value, the reference value with its source, the tolerance and pass/fail. The OpenSim
 cross-check (the UPAT v4 model replaying OpenSim 4.0's run) is always included.
 --main-sequence-plot FILE simulates 5, 10, 15, 20 and 30 deg saccades and draws their peak
 velocity and duration against amplitude over the human normative band; the extension picks SVG, PNG or PDF.
+--opensim-plot FILE draws the UPAT replay's three right-eye coordinates against OpenSim's.
 Exit codes: 0 all pass, 1 at least one fails, 2 bad input.
 )";
 
 }  // namespace
 
 int run_validate(const Argv& argv) {
-  const Args args(argv, {"--model", "--main-sequence-plot"}, {"--json"});
+  const Args args(argv, {"--model", "--main-sequence-plot", "--opensim-plot"}, {"--json"});
   if (args.flag("--help")) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -35,6 +38,9 @@ int run_validate(const Argv& argv) {
   const auto plot_path = args.value("--main-sequence-plot");
   std::optional<reports::ImageFormat> plot_format;
   if (plot_path) plot_format = plot_format_for(*plot_path, "--main-sequence-plot");
+  const auto opensim_plot = args.value("--opensim-plot");
+  std::optional<reports::ImageFormat> opensim_format;
+  if (opensim_plot) opensim_format = plot_format_for(*opensim_plot, "--opensim-plot");
   const OculomotorModel model = load_model_option(args);
   std::vector<ValidationRow> rows = run_engine_validation(model);
   // The clinical rows use the example patients, which name the built-in model.
@@ -53,6 +59,22 @@ int run_validate(const Argv& argv) {
     reports::PlotStyle style;
     style.title = "Saccade main sequence, right eye, model " + model.name;
     write_file_atomically(*plot_path, reports::render_main_sequence_plot(points, style, plot_format.value()));
+  }
+  if (opensim_plot) {
+    const UpatReferenceRun run = load_upat_reference_run();
+    const OpenSimReplay r = replay_opensim_run(run.imported, run.controls, run.states, false);
+    std::vector<reports::ComparisonPanel> panels(3);
+    for (int k = 0; k < 3; ++k) {
+      panels[k].y_label = r.coordinate_names[k] + " (deg)";
+      for (size_t i = 0; i < r.time.size(); ++i) {
+        panels[k].ours.push_back(units::rad_to_deg(r.ours[i][k]));
+        panels[k].reference.push_back(units::rad_to_deg(r.theirs[i][k]));
+      }
+    }
+    reports::PlotStyle style;
+    style.title = "UPAT v4 driven by OpenSim's recorded controls: eyesim (ROS2) vs OpenSim 4.0, right eye";
+    write_file_atomically(*opensim_plot, reports::render_comparison_plot(r.time, panels, "eyesim", "OpenSim 4.0", style,
+                                                                         *opensim_format));
   }
   int failures = 0;
   nlohmann::json j = nlohmann::json::array();

@@ -190,6 +190,39 @@ std::string render_trajectory_plot(const std::vector<TrajectorySample>& traj, bo
   });
 }
 
+std::string render_comparison_plot(const std::vector<double>& time_s, const std::vector<ComparisonPanel>& panels,
+                                   const std::string& ours_label, const std::string& reference_label, const PlotStyle& s,
+                                   ImageFormat format) {
+  if (time_s.empty() || panels.empty()) throw std::invalid_argument("plot: no data to compare");
+  for (double t : time_s) require_finite(t, "time");
+  for (const ComparisonPanel& p : panels) {
+    if (p.ours.size() != time_s.size() || p.reference.size() != time_s.size())
+      throw std::invalid_argument("plot: panel \"" + p.y_label + "\" does not have one value per time");
+    for (double v : p.ours) require_finite(v, p.y_label);
+    for (double v : p.reference) require_finite(v, p.y_label);
+  }
+  return render(s, format, [&](cairo_t* cr) {
+    std::vector<double> t;
+    for (double x : time_s) t.push_back(1e3 * x);
+    const double top = s.title.empty() ? 20 : 40, gap = 46, lm = 70, w = s.width_pt - lm - 30;
+    const double n = static_cast<double>(panels.size());
+    const double ph = (s.height_pt - top - n * gap) / n;
+    const double tmin = t.front(), tmax = std::max(t.back(), t.front() + 1);
+    for (size_t i = 0; i < panels.size(); ++i) {
+      const ComparisonPanel& p = panels[i];
+      auto [y0, y1] = range_of({p.ours, p.reference}, 0.08);
+      Axes a{lm, top + static_cast<double>(i) * (ph + gap), w, ph, tmin, tmax, y0, y1};
+      frame(cr, a, "time (ms)", p.y_label);
+      const double* c = kMuscleColour[i % kNumMuscles];
+      polyline(cr, a, t, p.reference, 0, 0, 0, true);
+      polyline(cr, a, t, p.ours, c[0], c[1], c[2], false);
+      double lx = lm + 4;
+      legend_entry(cr, lx, a.y - 4, c[0], c[1], c[2], false, ours_label);
+      legend_entry(cr, lx, a.y - 4, 0, 0, 0, true, reference_label);
+    }
+  });
+}
+
 std::string render_main_sequence_plot(const std::vector<MainSequencePoint>& pts, const PlotStyle& s, ImageFormat format) {
   for (const auto& p : pts)
     for (double v : {p.amplitude_deg, p.peak_velocity_dps, p.duration_ms}) require_finite(v, "main-sequence point");

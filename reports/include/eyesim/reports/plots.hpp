@@ -25,6 +25,18 @@ struct PlotStyle {
 std::string render_trajectory_plot(const std::vector<TrajectorySample>& traj, bool right, bool left,
                                    const PlotStyle& style, ImageFormat format);
 
+/// One panel of a comparison plot: a quantity computed by eyesim beside a reference series at the
+/// same times (e.g. OpenSim's result).
+struct ComparisonPanel {
+  std::string y_label;
+  std::vector<double> ours, reference;
+};
+/// Stacked panels against time [s → drawn in ms]: ours solid (colour), the reference dashed (black).
+/// Every panel's series must have time.size() values.
+std::string render_comparison_plot(const std::vector<double>& time_s, const std::vector<ComparisonPanel>& panels,
+                                   const std::string& ours_label, const std::string& reference_label,
+                                   const PlotStyle& style, ImageFormat format);
+
 struct MainSequencePoint {
   double amplitude_deg, peak_velocity_dps, duration_ms;
 };
