@@ -24,6 +24,7 @@ add_library(eyesim_engine
   src/model_io.cpp
   src/storage_file.cpp
   src/osim_import.cpp
+  src/osim_export.cpp
   src/statics.cpp
   src/metabolics.cpp
   src/box_qp.cpp

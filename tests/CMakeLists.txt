@@ -14,13 +14,14 @@ add_executable(engine_unit_tests
   unit/engine/model_io_test.cpp
   unit/engine/storage_file_test.cpp
   unit/engine/osim_import_test.cpp
+  unit/engine/osim_export_test.cpp
   unit/engine/innervation_test.cpp
   unit/engine/metabolics_test.cpp
   unit/engine/dynamics_test.cpp
   unit/engine/storage_excitation_test.cpp)
 target_include_directories(engine_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(engine_unit_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(engine_unit_tests PRIVATE eyesim_engine nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(engine_unit_tests PRIVATE eyesim_engine nlohmann_json::nlohmann_json pugixml::pugixml GTest::gtest_main)
 gtest_discover_tests(engine_unit_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 # Validation against published data.

@@ -469,7 +469,9 @@ OsimCoordinateMap fick_map(const Joint& joint, Side side) {
   return map;
 }
 
-std::optional<Muscle> muscle_from_osim_name(const std::string& name) {
+// `passive` (may be null): set when the name ends in "passive" (eyesim's export writes
+// "<muscle>_passive" for the passive part of a muscle with passive_force_scale > active_force_scale).
+std::optional<Muscle> muscle_from_osim_name(const std::string& name, bool* passive = nullptr) {
   std::string key;
   std::string token;
   auto flush = [&] {
@@ -489,6 +491,12 @@ std::optional<Muscle> muscle_from_osim_name(const std::string& name) {
       {"so", Muscle::SO}, {"superioroblique", Muscle::SO}, {"obliquussuperior", Muscle::SO},
       {"io", Muscle::IO}, {"inferioroblique", Muscle::IO}, {"obliquusinferior", Muscle::IO}};
   if (auto it = kNames.find(key); it != kNames.end()) return it->second;
+  constexpr std::string_view kPassive = "passive";
+  if (passive && key.size() > kPassive.size() && key.compare(key.size() - kPassive.size(), kPassive.size(), kPassive) == 0)
+    if (auto it = kNames.find(key.substr(0, key.size() - kPassive.size())); it != kNames.end()) {
+      *passive = true;
+      return it->second;
+    }
   return std::nullopt;
 }
 
@@ -570,6 +578,7 @@ struct ReadMuscle {
   std::vector<MusclePoint> points;
   std::vector<std::pair<std::string, Node>> wraps;  // wrap object name, PathWrap node
   double activation_tc = 0, deactivation_tc = 0;
+  bool passive = false;  // "<muscle>_passive": a passive part (max_control 0), added to its muscle
 };
 
 ReadMuscle read_millard_muscle(Node m) {
@@ -582,7 +591,7 @@ ReadMuscle read_millard_muscle(Node m) {
   ReadMuscle r;
   r.name = m.attribute("name").as_string();
   r.node = m;
-  const auto mu = muscle_from_osim_name(r.name);
+  const auto mu = muscle_from_osim_name(r.name, &r.passive);
   if (!mu) fail(m, "cannot tell which extraocular muscle \"" + r.name + "\" is (expected e.g. r_Lateral_Rectus or LR)");
   r.muscle = *mu;
   if (!bool_or(m, "appliesForce", true) || bool_or(m, "isDisabled", false))
@@ -595,7 +604,13 @@ ReadMuscle read_millard_muscle(Node m) {
   p.optimal_fiber_length = number_or(m, "optimal_fiber_length", 0.1);
   p.tendon_slack_length = number_or(m, "tendon_slack_length", 0.2);
   p.max_contraction_velocity = number_or(m, "max_contraction_velocity", 10);
-  if (Node n = m.child("max_control")) p.activation_cap = std::min(1.0, number_of(n));
+  if (r.passive) {  // never excited: max_control 0 says so to OpenSim's optimizers
+    const Node n = m.child("max_control");
+    if (!n || number_of(n) != 0)
+      fail(n ? n : m, "a passive part (\"" + r.name + "\") must have max_control 0: it is never excited");
+  } else if (Node n = m.child("max_control")) {
+    p.activation_cap = std::min(1.0, number_of(n));
+  }
   if (!(p.max_isometric_force > 0)) fail(m.child("max_isometric_force"), "must be > 0");
   if (!(p.optimal_fiber_length > 0)) fail(m.child("optimal_fiber_length"), "must be > 0");
   if (!(p.tendon_slack_length >= 0)) fail(m.child("tendon_slack_length"), "must be >= 0");
@@ -783,18 +798,9 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
     else if (kind == "SpringGeneralizedForce" || kind == "ExpressionBasedCoordinateForce") add_tissue_force(f, tissue);
     else fail(f, "unsupported force type");
   }
-  PerMuscle<const ReadMuscle*> by_muscle{};
-  for (const auto& m : muscles) {
-    if (by_muscle[m.muscle]) fail(m.node, "a second " + std::string(muscle_name(m.muscle)) + " (the first is \"" +
-                                              by_muscle[m.muscle]->name + "\"); muscles of one eye only");
-    by_muscle[m.muscle] = &m;
-  }
-  for (Muscle mu : kAllMuscles)
-    if (!by_muscle[mu])
-      fail(model_node.child("ForceSet"), "no " + std::string(muscle_long_name(mu)) + " (eyesim needs all six muscles)");
-
-  // The muscled eye: the body every insertion is fixed to.
-  std::string eye_body;
+  // Muscles, grouped by the eye body they insert on: one muscled eye (UPAT; the other eye is its
+  // mirror image) or two (eyesim's export: each eye its own parameters). A "<muscle>_passive"
+  // companion (eyesim's export of passive_force_scale > active_force_scale) joins its muscle.
   for (const auto& m : muscles) {
     if (m.points.size() < 2 || m.points.size() > 3)
       fail(m.node, "path with " + std::to_string(m.points.size()) +
@@ -802,12 +808,51 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
     const MusclePoint& ins = m.points.back();
     if (ins.frame == "ground") fail(ins.node, "the last path point (insertion) must be on the eye");
     if (!body_named(ins.frame)) fail(ins.node, "unknown frame \"" + ins.frame + "\"");
-    if (eye_body.empty()) eye_body = ins.frame;
-    else if (ins.frame != eye_body) fail(ins.node, "muscles on two eyes; eyesim reads the muscles of one eye only");
     for (size_t k = 0; k + 1 < m.points.size(); ++k)
       if (m.points[k].frame != "ground")
         fail(m.points[k].node, "origin and pulley must be fixed in ground (the orbit)");
   }
+  struct EyeMuscles {
+    std::string body;
+    PerMuscle<const ReadMuscle*> main{}, passive{};
+  };
+  std::vector<EyeMuscles> groups;
+  for (const auto& m : muscles) {
+    const std::string& b = m.points.back().frame;
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const EyeMuscles& e) { return e.body == b; });
+    if (g == groups.end()) g = groups.insert(groups.end(), EyeMuscles{b, {}, {}});
+    const ReadMuscle*& slot = m.passive ? g->passive[m.muscle] : g->main[m.muscle];
+    if (slot)
+      fail(m.node, "a second " + std::string(muscle_name(m.muscle)) + (m.passive ? " passive part" : "") + " on \"" + b +
+                       "\" (the first is \"" + slot->name + "\")");
+    slot = &m;
+  }
+  if (groups.empty()) groups.push_back(EyeMuscles{});
+  for (const EyeMuscles& g : groups)
+    for (Muscle mu : kAllMuscles) {
+      if (!g.main[mu])
+        fail(model_node.child("ForceSet"), "no " + std::string(muscle_long_name(mu)) +
+                                               (g.passive[mu] ? " for the passive part \"" + g.passive[mu]->name + "\"" : "") +
+                                               " (eyesim needs all six muscles)");
+      if (const ReadMuscle* c = g.passive[mu]) {
+        const ReadMuscle& m = *g.main[mu];
+        bool same = c->points.size() == m.points.size() && c->wraps.size() == m.wraps.size() &&
+                    c->params.optimal_fiber_length == m.params.optimal_fiber_length &&
+                    c->params.tendon_slack_length == m.params.tendon_slack_length &&
+                    c->params.passive_force_length == m.params.passive_force_length &&
+                    c->params.active_force_length == m.params.active_force_length;
+        for (size_t k = 0; same && k < c->points.size(); ++k)
+          same = c->points[k].frame == m.points[k].frame && c->points[k].p == m.points[k].p;
+        for (size_t k = 0; same && k < c->wraps.size(); ++k) same = c->wraps[k].first == m.wraps[k].first;
+        if (!same)
+          fail(c->node, "a passive part must have its muscle's path points, wraps, optimal fibre length, tendon slack "
+                        "length and force-length curves (\"" + m.name + "\")");
+      }
+    }
+  if (groups.size() > 2) fail(model_node.child("ForceSet"), "muscles on more than two bodies");
+  const bool both = groups.size() == 2;
+  const std::string eye_body = groups.front().body;
+  if (both && bodies.size() != 2) fail(model_node.child("BodySet"), "expected two eye bodies");
   Body& eye = *body_named(eye_body);
   const Joint& eye_joint = *joint_of(eye_body);
   const Body* other = nullptr;
@@ -831,133 +876,182 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
                        " eye (from its name), interpupillary distance 62 mm, the other eye its mirror image");
   }
   const Side side = out.muscled_side;
+  out.both_muscled = both;
   out.coordinates.push_back(fick_map(eye_joint, side));
   if (other_joint) out.coordinates.push_back(fick_map(*other_joint, other_side(side)));
-  for (const auto& c : eye_joint.coordinates) {
-    if (c.locked) fail(c.node, "locked coordinate of the muscled eye is not supported");
-    if (c.clamped) fail(c.node, "clamped coordinate range (a joint limit) is not supported");
-    if (c.prescribed) fail(c.node, "prescribed coordinate is not supported");
-    if (c.default_value != 0) warn(c.node, "default_value " + fmt(c.default_value) + " not imported (initial pose)");
-  }
-  if (other_joint)
+  auto check_muscled_coordinates = [&](const Joint& j) {
+    for (const auto& c : j.coordinates) {
+      if (c.locked) fail(c.node, "locked coordinate of the muscled eye is not supported");
+      if (c.clamped) fail(c.node, "clamped coordinate range (a joint limit) is not supported");
+      if (c.prescribed) fail(c.node, "prescribed coordinate is not supported");
+      if (c.default_value != 0) warn(c.node, "default_value " + fmt(c.default_value) + " not imported (initial pose)");
+    }
+  };
+  check_muscled_coordinates(eye_joint);
+  if (other_joint && both) check_muscled_coordinates(*other_joint);
+  if (other_joint && !both)
     for (const auto& c : other_joint->coordinates)
       if (c.locked || c.clamped || c.prescribed)
         warn(c.node, std::string(c.locked ? "locked" : c.clamped ? "clamped" : "prescribed") +
                          " coordinate of the eye without muscles not imported: that eye is the mirror image of the "
                          "muscled eye and moves under its own innervation");
 
-  // Globe: mass, inertia = 2/5·m·R², R = the common wrap-sphere radius.
-  double R = 0;
-  for (const auto& m : muscles) {
-    if (m.wraps.empty()) fail(m.node, "path without a wrap object; eyesim always wraps the path over the globe");
-    for (const auto& [wname, wnode] : m.wraps) {
-      const auto it = eye.wraps.find(wname);
-      if (it == eye.wraps.end())
-        fail(wnode, "wrap object \"" + wname + "\" is not on the eye body \"" + eye_body + "\"");
-      if (R == 0) R = it->second.radius;
-      else if (std::abs(it->second.radius - R) > kExactTolerance * R)
-        fail(it->second.node, "wrap spheres of different radii; eyesim's globe is one sphere");
-    }
-  }
-  auto check_body = [&](const Body& b) {
-    if (!is_zero(b.mass_center)) fail(b.node.child("mass_center"), "the mass centre must be the globe centre");
-    if (!(b.mass > 0)) fail(b.node, "mass must be > 0");
-    const double I = 0.4 * b.mass * R * R;
-    const auto& in = b.inertia;
-    for (int k = 0; k < 3; ++k)
-      if (std::abs(in[k] - I) > 1e-6 * I || std::abs(in[k + 3]) > 1e-6 * I)
-        fail(b.node, "inertia (" + fmt(in[0]) + ", " + fmt(in[1]) + ", " + fmt(in[2]) + ", " + fmt(in[3]) + ", " +
-                         fmt(in[4]) + ", " + fmt(in[5]) + ") is not the uniform sphere's 2/5·m·R² = " + fmt(I) +
-                         " kg·m² of the " + fmt(R * 1e3) + " mm wrap sphere; eyesim derives the inertia from those");
-  };
-  check_body(eye);
-  if (other) check_body(*other);
-
-  EyeModel right;
-  right.side = Side::Right;
-  right.globe_radius = R;
-  right.globe_mass = eye.mass;
-  // Activation dynamics: one pair of time constants per eye.
-  right.activation_time_constant = muscles.front().activation_tc;
-  right.deactivation_time_constant = muscles.front().deactivation_tc;
-  for (const auto& m : muscles)
-    if (m.activation_tc != right.activation_time_constant || m.deactivation_tc != right.deactivation_time_constant)
-      fail(m.node, "activation/deactivation time constants differ between muscles; eyesim has one pair per eye");
-
-  // Geometry: ground points relative to the eye centre, eye points in the body frame, both turned
-  // into eyesim axes; a left eye's mirrored into the canonical right-eye frame.
-  auto to_canonical = [&](const Vec3& p_O) { return side == Side::Right ? p_O : mirror_to_left(p_O); };
-  for (Muscle mu : kAllMuscles) {
-    const ReadMuscle& m = *by_muscle[mu];
-    MuscleParameters p = m.params;
-    const Vec3 p_GOri = m.points.front().p;
-    const Vec3 p_GPul = m.points[m.points.size() - 2].p;
-    p.p_OOri = to_canonical(osim_to_eyesim_axes(p_GOri - eye_joint.p_GCentre));
-    p.p_OPul = to_canonical(osim_to_eyesim_axes(p_GPul - eye_joint.p_GCentre));
-    p.p_EIns = to_canonical(osim_to_eyesim_axes(m.points.back().p));
-    if (m.points.size() == 2)
-      out.warnings.push_back(path_of(m.node) + ": two path points; the pulley is the origin (a straight path to the globe)");
-    const Node where = m.node.child("GeometryPath");
-    if (!(p.p_OPul.norm() > R))
-      fail(m.points[m.points.size() - 2].node, "pulley inside the " + fmt(R * 1e3) + " mm globe");
-    {  // closest approach of the straight origin-pulley segment to the centre
-      const Vec3 d = p.p_OPul - p.p_OOri;
-      const double s = d.squaredNorm() > 0 ? std::clamp(-p.p_OOri.dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-      if ((p.p_OOri + s * d).norm() <= R)
-        fail(where, "the origin-pulley segment passes through the globe; eyesim wraps only the pulley-insertion segment");
-    }
-    const double b = p.p_EIns.norm();
-    if (b < R - kInsertionProjectionTolerance) fail(m.points.back().node, "insertion inside the globe");
-    if (b < R) {
-      p.p_EIns *= R / b;
-      model.notes.push_back(std::string(muscle_name(mu)) + " insertion was " + fmt((R - b) * 1e3) +
-                            " mm inside the wrap sphere; projected onto it");
-    } else if (b > R + 0.2e-3) {
-      model.notes.push_back(std::string(muscle_name(mu)) + " insertion lies " + fmt((b - R) * 1e3) +
-                            " mm outside the wrap sphere; its path keeps a short tangent segment there");
-    }
-    out.muscle_names[mu] = m.name;
-    right.muscles[mu] = p;
-  }
-
-  // Tissue: the same polynomial on each of the muscled eye's three coordinates is eyesim's
-  // TissueLaw::FickCoordinates, applied as in the file (docs/interop.md §Orbital tissue).
-  const OsimCoordinateMap& map = out.coordinates.front();
+  // Tissue forces must act on a muscled eye's coordinates.
   for (const auto& [coord, t] : tissue) {
-    if (std::find(map.names.begin(), map.names.end(), coord) == map.names.end())
+    bool found = false;
+    for (size_t e = 0; e < (both ? 2u : 1u); ++e) {
+      const auto& names = out.coordinates[e].names;
+      found |= std::find(names.begin(), names.end(), coord) != names.end();
+    }
+    if (!found)
       fail(t.sources.front(), "tissue force on \"" + coord +
                                   "\", not a coordinate of the muscled eye; the other eye is its mirror image");
   }
-  if (!tissue.empty()) {
-    std::array<TissueCoefficients, 3> fick;  // per anatomical angle: τ_f = −k·f − k3·f³ − c·ḟ
-    for (int k = 0; k < 3; ++k) {
-      const auto it = tissue.find(map.names[k]);
-      if (it == tissue.end())
-        fail(model_node.child("ForceSet"), "no tissue force on \"" + map.names[k] +
-                                               "\" while the other coordinates have one; eyesim's tissue is isotropic");
-      const double a = map.scale[k];  // f = a·q: τ_f = τ_q / a
-      fick[k] = {it->second.linear / (a * a), it->second.cubic / (a * a * a * a), it->second.viscous / (a * a),
-                 it->second.sources};
-    }
-    for (int k = 1; k < 3; ++k) {
-      auto differs = [](double x, double y) { return std::abs(x - y) > kExactTolerance * std::max(std::abs(x), std::abs(y)); };
-      if (differs(fick[k].linear, fick[0].linear) || differs(fick[k].cubic, fick[0].cubic) ||
-          differs(fick[k].viscous, fick[0].viscous))
-        fail(fick[k].sources.front(), "tissue coefficients differ between coordinates; eyesim's tissue is isotropic");
-    }
-    if (fick[0].linear < 0 || fick[0].cubic < 0 || fick[0].viscous < 0)
-      fail(fick[0].sources.front(), "tissue force must restore and damp (stiffness, cubic and viscosity >= 0)");
-    right.tissue.law = TissueLaw::FickCoordinates;
-    right.tissue.k_linear = fick[0].linear;
-    right.tissue.k_cubic = fick[0].cubic;
-    right.tissue.viscosity = fick[0].viscous;
-    model.notes.push_back("orbital tissue: the file's per-coordinate law Q = -" + fmt(fick[0].linear) + " q - " +
-                          fmt(fick[0].cubic) + " q^3 - " + fmt(fick[0].viscous) +
-                          " qdot on each Fick angle (eyesim's fick_coordinates tissue law)");
-  } else {
-    model.notes.push_back("no orbital tissue in the file: the globe is held by its muscles alone");
-  }
 
+  // One muscled eye, in its own O/E frames (a left eye's points keep the head axes, frames.hpp).
+  // `label` prefixes its notes when both eyes are muscled.
+  auto build_eye = [&](const EyeMuscles& g, const Body& body, const Joint& joint, const OsimCoordinateMap& map,
+                       Side s, const Body* unmuscled) {
+    const std::string label = both ? std::string(side_name(s)) + " " : "";
+    std::vector<const ReadMuscle*> own;
+    for (Muscle mu : kAllMuscles) {
+      own.push_back(g.main[mu]);
+      if (g.passive[mu]) own.push_back(g.passive[mu]);
+    }
+    // Globe: mass, inertia = 2/5·m·R², R = the common wrap-sphere radius.
+    double R = 0;
+    for (const ReadMuscle* m : own) {
+      if (m->wraps.empty()) fail(m->node, "path without a wrap object; eyesim always wraps the path over the globe");
+      for (const auto& [wname, wnode] : m->wraps) {
+        const auto it = body.wraps.find(wname);
+        if (it == body.wraps.end())
+          fail(wnode, "wrap object \"" + wname + "\" is not on the eye body \"" + body.name + "\"");
+        if (R == 0) R = it->second.radius;
+        else if (std::abs(it->second.radius - R) > kExactTolerance * R)
+          fail(it->second.node, "wrap spheres of different radii; eyesim's globe is one sphere");
+      }
+    }
+    auto check_body = [&](const Body& b) {
+      if (!is_zero(b.mass_center)) fail(b.node.child("mass_center"), "the mass centre must be the globe centre");
+      if (!(b.mass > 0)) fail(b.node, "mass must be > 0");
+      const double I = 0.4 * b.mass * R * R;
+      const auto& in = b.inertia;
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(in[k] - I) > 1e-6 * I || std::abs(in[k + 3]) > 1e-6 * I)
+          fail(b.node, "inertia (" + fmt(in[0]) + ", " + fmt(in[1]) + ", " + fmt(in[2]) + ", " + fmt(in[3]) + ", " +
+                           fmt(in[4]) + ", " + fmt(in[5]) + ") is not the uniform sphere's 2/5·m·R² = " + fmt(I) +
+                           " kg·m² of the " + fmt(R * 1e3) + " mm wrap sphere; eyesim derives the inertia from those");
+    };
+    check_body(body);
+    if (unmuscled) check_body(*unmuscled);
+
+    EyeModel e;
+    e.side = s;
+    e.globe_radius = R;
+    e.globe_mass = body.mass;
+    // Activation dynamics: one pair of time constants per eye.
+    e.activation_time_constant = own.front()->activation_tc;
+    e.deactivation_time_constant = own.front()->deactivation_tc;
+    for (const ReadMuscle* m : own)
+      if (m->activation_tc != e.activation_time_constant || m->deactivation_tc != e.deactivation_time_constant)
+        fail(m->node, "activation/deactivation time constants differ between muscles; eyesim has one pair per eye");
+
+    // Geometry: ground points relative to the eye centre, eye points in the body frame, both turned
+    // into eyesim axes (this eye's O and E frames).
+    for (Muscle mu : kAllMuscles) {
+      const ReadMuscle& m = *g.main[mu];
+      MuscleParameters p = m.params;
+      const Vec3 p_GOri = m.points.front().p;
+      const Vec3 p_GPul = m.points[m.points.size() - 2].p;
+      p.p_OOri = osim_to_eyesim_axes(p_GOri - joint.p_GCentre);
+      p.p_OPul = osim_to_eyesim_axes(p_GPul - joint.p_GCentre);
+      p.p_EIns = osim_to_eyesim_axes(m.points.back().p);
+      if (m.points.size() == 2)
+        out.warnings.push_back(path_of(m.node) + ": two path points; the pulley is the origin (a straight path to the globe)");
+      const Node where = m.node.child("GeometryPath");
+      if (!(p.p_OPul.norm() > R))
+        fail(m.points[m.points.size() - 2].node, "pulley inside the " + fmt(R * 1e3) + " mm globe");
+      {  // closest approach of the straight origin-pulley segment to the centre
+        const Vec3 d = p.p_OPul - p.p_OOri;
+        const double t = d.squaredNorm() > 0 ? std::clamp(-p.p_OOri.dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+        if ((p.p_OOri + t * d).norm() <= R)
+          fail(where, "the origin-pulley segment passes through the globe; eyesim wraps only the pulley-insertion segment");
+      }
+      const double b = p.p_EIns.norm();
+      if (b < R - kInsertionProjectionTolerance) fail(m.points.back().node, "insertion inside the globe");
+      if (b < R) {
+        p.p_EIns *= R / b;
+        model.notes.push_back(label + std::string(muscle_name(mu)) + " insertion was " + fmt((R - b) * 1e3) +
+                              " mm inside the wrap sphere; projected onto it");
+      } else if (b > R + 0.2e-3) {
+        model.notes.push_back(label + std::string(muscle_name(mu)) + " insertion lies " + fmt((b - R) * 1e3) +
+                              " mm outside the wrap sphere; its path keeps a short tangent segment there");
+      }
+      // A passive part adds F_max_c·f_PE: passive_force_scale = (F_max + F_max_c)/F_max.
+      if (const ReadMuscle* c = g.passive[mu]) {
+        p.passive_force_scale = (m.params.max_isometric_force + c->params.max_isometric_force) / m.params.max_isometric_force;
+        model.notes.push_back(label + std::string(muscle_name(mu)) + ": passive part \"" + c->name +
+                              "\" gives passive_force_scale " + fmt(p.passive_force_scale));
+      }
+      (s == side ? out.muscle_names : out.other_muscle_names)[mu] = m.name;
+      e.muscles[mu] = p;
+    }
+
+    // Tissue: the same polynomial on each of the eye's three coordinates is eyesim's
+    // TissueLaw::FickCoordinates, applied as in the file (docs/interop.md §Orbital tissue).
+    bool any = false;
+    for (int k = 0; k < 3; ++k) any |= tissue.count(map.names[k]) > 0;
+    if (any) {
+      std::array<TissueCoefficients, 3> fick;  // per anatomical angle: τ_f = −k·f − k3·f³ − c·ḟ
+      for (int k = 0; k < 3; ++k) {
+        const auto it = tissue.find(map.names[k]);
+        if (it == tissue.end())
+          fail(model_node.child("ForceSet"), "no tissue force on \"" + map.names[k] +
+                                                 "\" while the other coordinates have one; eyesim's tissue is isotropic");
+        const double a = map.scale[k];  // f = a·q: τ_f = τ_q / a
+        fick[k] = {it->second.linear / (a * a), it->second.cubic / (a * a * a * a), it->second.viscous / (a * a),
+                   it->second.sources};
+      }
+      for (int k = 1; k < 3; ++k) {
+        auto differs = [](double x, double y) { return std::abs(x - y) > kExactTolerance * std::max(std::abs(x), std::abs(y)); };
+        if (differs(fick[k].linear, fick[0].linear) || differs(fick[k].cubic, fick[0].cubic) ||
+            differs(fick[k].viscous, fick[0].viscous))
+          fail(fick[k].sources.front(), "tissue coefficients differ between coordinates; eyesim's tissue is isotropic");
+      }
+      if (fick[0].linear < 0 || fick[0].cubic < 0 || fick[0].viscous < 0)
+        fail(fick[0].sources.front(), "tissue force must restore and damp (stiffness, cubic and viscosity >= 0)");
+      e.tissue.law = TissueLaw::FickCoordinates;
+      e.tissue.k_linear = fick[0].linear;
+      e.tissue.k_cubic = fick[0].cubic;
+      e.tissue.viscosity = fick[0].viscous;
+      model.notes.push_back(label + "orbital tissue: the file's per-coordinate law Q = -" + fmt(fick[0].linear) + " q - " +
+                            fmt(fick[0].cubic) + " q^3 - " + fmt(fick[0].viscous) +
+                            " qdot on each Fick angle (eyesim's fick_coordinates tissue law)");
+    } else {
+      model.notes.push_back(label + "no orbital tissue in the file: the globe is held by its muscles alone");
+    }
+    e.metabolics = MetabolicParameters{};
+    return e;
+  };
+
+  EyeModel right, left;
+  if (both) {
+    const EyeModel first = build_eye(groups[0], eye, eye_joint, out.coordinates[0], side, nullptr);
+    const auto g1 = std::find_if(groups.begin(), groups.end(), [&](const EyeMuscles& g) { return g.body == other->name; });
+    if (g1 == groups.end()) fail(other->node, "muscles on an unknown body");
+    const EyeModel second = build_eye(*g1, *other, *other_joint, out.coordinates[1], other_side(side), nullptr);
+    right = side == Side::Right ? first : second;
+    left = side == Side::Right ? second : first;
+  } else {
+    // The canonical right eye (a muscled left eye's geometry mirrored) and its mirror image.
+    right = build_eye(groups[0], eye, eye_joint, out.coordinates[0], side, other);
+    if (side == Side::Left) {
+      right = mirror_eye_model(right);
+      right.side = Side::Right;
+    }
+    left = mirror_eye_model(right);
+    if (other) (side == Side::Right ? left : right).globe_mass = other->mass;
+  }
   // Couplings: linear CoordinateCouplerConstraints, in anatomical terms.
   auto locate = [&](const std::string& coord, Node where) -> std::pair<const OsimCoordinateMap*, int> {
     for (const auto& cm : out.coordinates)
@@ -1017,13 +1111,15 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
   for (Node p : model_node.child("ComponentSet").child("objects").children())
     if (p.type() == pugi::node_element) fail(p, "unsupported component");
 
-  // Both eyes: the canonical right eye and its mirror image (DESIGN.md §2).
-  right.metabolics = MetabolicParameters{};
+  // Both eyes: the file's two muscled eyes, or the canonical right eye and its mirror image
+  // (DESIGN.md §2).
   model.right = right;
-  model.left = mirror_eye_model(right);
-  if (other) (side == Side::Right ? model.left : model.right).globe_mass = other->mass;
-  model.notes.push_back("the " + std::string(side_name(other_side(side))) + " eye is the mirror image of the " +
-                        std::string(side_name(side)) + " eye, whose muscles the file defines");
+  model.left = left;
+  if (both)
+    model.notes.push_back("both eyes have their own muscles in the file: each is imported with its own parameters");
+  else
+    model.notes.push_back("the " + std::string(side_name(other_side(side))) + " eye is the mirror image of the " +
+                          std::string(side_name(side)) + " eye, whose muscles the file defines");
   for (const auto& w : out.warnings) model.notes.push_back("osim: " + w);
   for (const OsimCoordinateMap& cm : out.coordinates) {
     OpenSimNames& names = model.opensim_names[cm.side == Side::Right ? 0 : 1];
@@ -1032,6 +1128,7 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
     names.coordinate_scale = cm.scale;
   }
   model.opensim_names[side == Side::Right ? 0 : 1].muscles = out.muscle_names;
+  if (both) model.opensim_names[side == Side::Right ? 1 : 0].muscles = out.other_muscle_names;
   return out;
 }
 

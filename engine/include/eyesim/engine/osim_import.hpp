@@ -54,9 +54,13 @@ struct OsimCoupling {
 struct OsimImport {
   OculomotorModel model;
   /// The eye whose muscles the file defines. The other eye is the mirror image of it (the
-  /// canonical eyesim model, mirror_eye_model), with its own mass from the file.
+  /// canonical eyesim model, mirror_eye_model), with its own mass from the file — unless
+  /// `both_muscled`: then each eye has its own muscles in the file (eyesim's export) and is imported
+  /// with its own parameters; muscled_side is then the eye of the first muscle in the ForceSet.
   Side muscled_side = Side::Right;
+  bool both_muscled = false;
   PerMuscle<std::string> muscle_names;     ///< OpenSim force names, e.g. "r_Lateral_Rectus"
+  PerMuscle<std::string> other_muscle_names;  ///< the other eye's, when both_muscled (else empty)
   std::vector<OsimCoordinateMap> coordinates;  ///< one per eye joint in the file
   /// Linear couplings of the file (UPAT v4: h_L = −h_R, v_L = v_R, t_L = −t_R, i.e. conjugate
   /// version). Not enforced: each eyesim eye is driven by its own innervation; a mirror-image eye
