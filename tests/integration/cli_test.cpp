@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <fstream>
 #include <sstream>
 #include <cmath>
 #include <cstdio>
@@ -516,6 +517,66 @@ TEST(Cli, SimulatePatientPalsiedEyeFallsShort) {
   const auto normal = nlohmann::json::parse(run("simulate --patient normal --saccade 20,0 --duration 0.4 --rate 50 --format json").out);
   EXPECT_NEAR(normal["rows"].back()[columns(normal, "right_h_deg")].get<double>(), -20, 0.5);
   EXPECT_NEAR(normal["rows"].back()[columns(normal, "left_h_deg")].get<double>(), 20, 0.5);
+}
+
+// An OpenSim user's round: the UPAT model file, OpenSim's recorded controls and its initial
+// state in, an OpenSim states file out (OpenSim's column names, radians), the eye at the
+// recorded fixation (+15 deg adduction, -15 deg depression); the recorded activations prescribed
+// instead need the ros2 integrator.
+TEST(Cli, SimulateReplaysAnOpenSimRun) {
+  const std::string upat = std::string(EYESIM_SOURCE_DIR) + "/data/upat/UPAT_Eye_Model_Passive_Pulleys_v4";
+  const std::string out = ::testing::TempDir() + "eyesim_replay_" + std::to_string(getpid()) + ".sto";
+  const CliRun r = run("simulate --model " + upat + ".osim --excitations " + upat + "_Controls_v4.sto --initial-state " +
+                       upat + "_States_v4.sto --eyes right --rate 100 --format sto -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("left eye gets the right eye's excitations"), std::string::npos) << r.err;
+  std::ifstream in(out);
+  std::string line, labels, last;
+  bool header = true, radians = false;
+  while (std::getline(in, line)) {
+    if (header) {
+      radians = radians || line == "inDegrees=no";
+      if (line == "endheader") header = false;
+      continue;
+    }
+    if (labels.empty()) labels = line;
+    else last = line;
+  }
+  EXPECT_TRUE(radians);
+  EXPECT_EQ(labels.rfind("time\tRight_Eye_Joint/r_eye_add_abd/value\tRight_Eye_Joint/r_eye_add_abd/speed", 0), 0u) << labels;
+  EXPECT_NE(labels.find("r_Lateral_Rectus/activation"), std::string::npos);
+  std::istringstream row(last);
+  double t = 0, add_abd = 0, speed = 0, sup_inf = 0;
+  row >> t >> add_abd >> speed >> sup_inf;
+  EXPECT_DOUBLE_EQ(t, 1.0);
+  EXPECT_NEAR(add_abd, 0.2604, 0.005);
+  EXPECT_NEAR(sup_inf, -0.2605, 0.005);
+  std::remove(out.c_str());
+  const CliRun prescribed = run("simulate --model " + upat + ".osim --activations " + upat + "_States_v4.sto --eyes right --rate 10");
+  EXPECT_EQ(prescribed.code, 0) << prescribed.err;
+  const CliRun simbody =
+      run("simulate --model " + upat + ".osim --activations " + upat + "_States_v4.sto --integrator cpodes --rate 10");
+  EXPECT_EQ(simbody.code, 2);
+  EXPECT_NE(simbody.err.find("--activations"), std::string::npos);
+  // Our own CSV-style columns work with our own model; a table without muscle columns is refused.
+  const std::string ours = ::testing::TempDir() + "eyesim_exc_" + std::to_string(getpid()) + ".sto";
+  {
+    std::ofstream f(ours);
+    f << "version=1\nendheader\ntime\tright_LR\tright_MR\tright_SR\tright_IR\tright_SO\tright_IO\n"
+      << "0\t0.1\t0.1\t0.1\t0.1\t0.1\t0.1\n0.2\t0.4\t0\t0.1\t0.1\t0.1\t0.1\n";
+  }
+  const CliRun mine = run("simulate --excitations " + ours + " --rate 50");
+  EXPECT_EQ(mine.code, 0) << mine.err;
+  EXPECT_NE(mine.out.find("time_s,right_h_deg"), std::string::npos);
+  {
+    std::ofstream f(ours);
+    f << "version=1\nendheader\ntime\tfoo\n0\t0.1\n";
+  }
+  const CliRun none = run("simulate --excitations " + ours);
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.err.find(ours), std::string::npos) << none.err;
+  std::remove(ours.c_str());
+  EXPECT_EQ(run("simulate --excitations /nonexistent.sto").code, 2);
 }
 
 class SimulateBadInput : public ::testing::TestWithParam<BadArgs> {};
