@@ -9,6 +9,7 @@ add_executable(eyesim
   cmd_metabolic_map.cpp
   cmd_hess.cpp
   cmd_simulate.cpp
-  cmd_report.cpp)
+  cmd_report.cpp
+  cmd_export.cpp)
 target_link_libraries(eyesim PRIVATE eyesim_reports eyesim_clinical eyesim_engine nlohmann_json::nlohmann_json)
 target_compile_options(eyesim PRIVATE ${EYESIM_WARNINGS})

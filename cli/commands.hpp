@@ -16,5 +16,6 @@ int run_metabolic_map(const Argv& args);
 int run_hess(const Argv& args);
 int run_simulate(const Argv& args);
 int run_report(const Argv& args);
+int run_export(const Argv& args);
 
 }  // namespace eyesim::cli

@@ -26,6 +26,7 @@ constexpr Command kCommands[] = {
     {"metabolic-map", "energy of holding over an LR x MR activation grid (OpenEyeSim Fig. 4 data)",
      eyesim::cli::run_metabolic_map},
     {"validate", "run the validation checks against published data", eyesim::cli::run_validate},
+    {"export", "write a model or a patient's eyes as an OpenSim model (export osim)", eyesim::cli::run_export},
 };
 
 void print_help() {

@@ -51,7 +51,7 @@ TEST(Cli, HelpAndVersion) {
   const CliRun version = run("--version");
   EXPECT_EQ(version.code, 0);
   EXPECT_EQ(version.out.rfind("eyesim ", 0), 0u);
-  for (const char* cmd : {"statics", "model", "validate"}) {
+  for (const char* cmd : {"statics", "model", "validate", "export"}) {
     const CliRun r = run(std::string(cmd) + " --help");
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage: eyesim"), std::string::npos) << cmd;
@@ -600,6 +600,72 @@ TEST_P(SimulateBadInput, ExitsTwoAndNamesTheArgument) {
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(r.out.empty());
   EXPECT_NE(r.err.find(GetParam().message_contains), std::string::npos) << r.err;
+}
+
+// export osim: the default model and a patient's eyes become OpenSim files that eyesim reads back
+// (--model FILE.osim) with the same mechanics; the rotation-axis tissue law is announced on stderr.
+TEST(Cli, ExportOsimReimportsTheModelAndThePatient) {
+  const std::string dir = ::testing::TempDir() + "eyesim_export_" + std::to_string(getpid());
+  const std::string model_file = dir + "_model.osim", patient_file = dir + "_patient.osim";
+  const CliRun m = run("export osim -o " + model_file);
+  ASSERT_EQ(m.code, 0) << m.err;
+  EXPECT_TRUE(m.out.empty());
+  EXPECT_NE(m.err.find("warning: right eye: eyesim's rotation-axis tissue law"), std::string::npos) << m.err;
+  // Near primary position the per-coordinate tissue law is the rotation-axis law to first order.
+  const auto ours = nlohmann::json::parse(run(std::string("statics ") + kTonic + " --json").out);
+  const CliRun s = run(std::string("statics ") + kTonic + " --json --model " + model_file);
+  ASSERT_EQ(s.code, 0) << s.err;
+  const auto back = nlohmann::json::parse(s.out);
+  EXPECT_EQ(back["status"], "converged");
+  for (const char* k : {"h", "v"}) EXPECT_NEAR(back["pose"][k].get<double>(), ours["pose"][k].get<double>(), 0.05) << k;
+
+  const CliRun p = run("export osim --patient r-esotropia-plan --scenario post-op -o " + patient_file);
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_NE(p.err.find("note: right eye: its innervation map"), std::string::npos) << p.err;  // the VI palsy's gain
+  const CliRun show = run("model show --json --model " + patient_file);
+  ASSERT_EQ(show.code, 0) << show.err;
+  const auto j = nlohmann::json::parse(show.out);
+  EXPECT_EQ(j["model"], "eyesim-patient-r-esotropia-plan-post-op");
+  std::remove(model_file.c_str());
+  std::remove(patient_file.c_str());
+}
+
+// What cannot be exported exactly is refused naming the field; an unwritable -o is exit 1.
+TEST(Cli, ExportOsimRefusalsAndUnwritablePath) {
+  const std::string patient = ::testing::TempDir() + "soft_lr_" + std::to_string(getpid()) + ".json";
+  const std::string out = ::testing::TempDir() + "soft_lr_" + std::to_string(getpid()) + ".osim";
+  std::FILE* f = std::fopen(patient.c_str(), "w");
+  std::fputs(R"({"schema": "eyesim.patient/1", "id": "soft-lr", "eyes": {"right": {"muscles": {"LR": {"passive_stiffness_scale": 0.5}}}, "left": {}}})", f);
+  std::fclose(f);
+  const CliRun r = run("export osim --patient " + patient + " -o " + out);
+  std::remove(patient.c_str());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--patient: cannot be exported exactly: right/LR/passive_force_scale"), std::string::npos) << r.err;
+  EXPECT_EQ(std::fopen(out.c_str(), "r"), nullptr) << "nothing may be written";
+  const CliRun w = run("export osim -o /nonexistent-dir/x.osim");
+  EXPECT_EQ(w.code, 1);
+  EXPECT_NE(w.err.find("/nonexistent-dir/x.osim"), std::string::npos) << w.err;
+}
+
+class ExportBadInput : public ::testing::TestWithParam<BadArgs> {};
+INSTANTIATE_TEST_SUITE_P(
+    Cases, ExportBadInput,
+    ::testing::Values(BadArgs{"", "FORMAT"}, BadArgs{"stl -o x.osim", "unknown format \"stl\""},
+                      BadArgs{"osim", "-o: is required"}, BadArgs{"osim -o x.txt", "-o: must name a .osim file"},
+                      BadArgs{"osim --model nope -o x.osim", "--model"},
+                      BadArgs{"osim --patient nobody -o x.osim", "--patient: nobody"},
+                      BadArgs{"osim --scenario post-op -o x.osim", "--scenario: needs --patient"},
+                      BadArgs{"osim --patient r-brown --model openeyesim-2016 -o x.osim", "--patient: cannot be combined"},
+                      BadArgs{"osim --patient r-esotropia-plan --scenario nope -o x.osim", "--scenario"},
+                      BadArgs{"osim --frob -o x.osim", "--frob"}),
+    [](const auto& info) { return "case" + std::to_string(info.index); });
+
+TEST_P(ExportBadInput, ExitsTwoAndNamesTheArgument) {
+  const CliRun r = run(std::string("export ") + GetParam().args);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find(GetParam().message_contains), std::string::npos) << r.err;
+  EXPECT_EQ(std::fopen("x.osim", "r"), nullptr) << "nothing may be written";
 }
 
 }  // namespace
