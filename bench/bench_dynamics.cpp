@@ -5,6 +5,7 @@
 
 #include "eyesim/engine/excitation.hpp"
 #include "eyesim/engine/model_io.hpp"
+#include "eyesim/engine/opensim_replay.hpp"
 #include "eyesim/engine/units.hpp"
 
 namespace {
@@ -42,6 +43,15 @@ void BM_BinocularMicrotremor1s(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(simulate(model().right, model().left, u, 1.0, 1000, o));
 }
 BENCHMARK(BM_BinocularMicrotremor1s)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// Issue #7: the 1 s UPAT v4 replay of OpenSim's run (right eye; the 759 recorded times sampled
+// and compared). Arg 0: recorded controls; 1: recorded activations prescribed.
+void BM_UpatReplay1s(benchmark::State& state) {
+  static const UpatReferenceRun run = load_upat_reference_run();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(replay_opensim_run(run.imported, run.controls, run.states, state.range(0) == 1));
+}
+BENCHMARK(BM_UpatReplay1s)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_PlantTorque(benchmark::State& state) {
   const MuscleActivations a = innervate_gaze(model().right, {0.2, 0.1}, TorsionRule::Listing, law()).activations;

@@ -228,6 +228,8 @@ PatientEyes build_patient_eyes(const Patient& p, const std::string& scenario) {
   eyes.scenario = scenario.empty() ? "pre-op" : scenario;
   eyes.right = build_eye(eyes.base, p, Side::Right, scenario);
   eyes.left = build_eye(eyes.base, p, Side::Left, scenario);
+  // Edits moved insertions and pulleys: refresh the derived path constants (for speed only).
+  for (PatientEye* e : {&eyes.right, &eyes.left}) update_path_constants(e->model);
   return eyes;
 }
 

@@ -1,5 +1,7 @@
 #include "eyesim/engine/eye_model.hpp"
 
+#include "eyesim/engine/muscle_path.hpp"
+
 namespace eyesim {
 
 Vec3 OculomotorModel::p_HEye(Side s) const {
@@ -23,6 +25,7 @@ EyeModel mirror_eye_model(const EyeModel& right) {
     p.p_OPul = mirror_to_left(p.p_OPul);
     p.p_EIns = mirror_to_left(p.p_EIns);
   }
+  update_path_constants(left);
   return left;
 }
 

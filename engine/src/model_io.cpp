@@ -227,6 +227,7 @@ OculomotorModel parse_model_json(std::string_view text, const std::string& sourc
           (paths[mu].length - m.tendon_slack_length) / m.optimal_fiber_length - *primary_norm_length;
     }
   }
+  update_path_constants(eye);
   model.right = eye;
   model.left = mirror_eye_model(eye);
   return model;

@@ -12,13 +12,49 @@ constexpr double kMinSinTheta = 1e-9;
 
 }  // namespace
 
+namespace {
+MuscleParameters::PathConstants derive_path_constants(const MuscleParameters& m, double R) {
+  MuscleParameters::PathConstants k;
+  k.p_OOri = m.p_OOri;
+  k.p_OPul = m.p_OPul;
+  k.p_EIns = m.p_EIns;
+  k.globe_radius = R;
+  k.pulley_distance = m.p_OPul.norm();
+  k.insertion_distance = m.p_EIns.norm();
+  k.P_hat = m.p_OPul / k.pulley_distance;
+  k.I_hat_E = m.p_EIns / k.insertion_distance;
+  k.tangent_P = std::sqrt(std::max(0.0, k.pulley_distance * k.pulley_distance - R * R));
+  k.tangent_I = std::sqrt(std::max(0.0, k.insertion_distance * k.insertion_distance - R * R));
+  k.alpha_P = std::acos(std::min(1.0, R / k.pulley_distance));
+  k.alpha_I = std::acos(std::min(1.0, R / k.insertion_distance));
+  k.origin_to_pulley = (m.p_OPul - m.p_OOri).norm();
+  return k;
+}
+
+bool constants_current(const MuscleParameters& m, double R) {
+  const MuscleParameters::PathConstants& k = m.path_constants;
+  return k.globe_radius == R && k.p_OPul == m.p_OPul && k.p_EIns == m.p_EIns && k.p_OOri == m.p_OOri;
+}
+}  // namespace
+
+void update_path_constants(MuscleParameters& m, double globe_radius) {
+  m.path_constants = derive_path_constants(m, globe_radius);
+}
+
+void update_path_constants(EyeModel& eye) {
+  for (Muscle mu : kAllMuscles) update_path_constants(eye.muscles[mu], eye.globe_radius);
+}
+
 void compute_muscle_path(const MuscleParameters& m, double R, const OrientationJet& jet,
                          bool second_order, MusclePath& out) {
-  const Vec3& P = m.p_OPul;
-  const double a = P.norm();
-  const double b = m.p_EIns.norm();
-  const Vec3 P_hat = P / a;
-  const Vec3 I_hat_E = m.p_EIns / b;
+  MuscleParameters::PathConstants fresh;
+  const bool current = constants_current(m, R);
+  if (!current) fresh = derive_path_constants(m, R);
+  const MuscleParameters::PathConstants& pc = current ? m.path_constants : fresh;
+  const double a = pc.pulley_distance;
+  const double b = pc.insertion_distance;
+  const Vec3& P_hat = pc.P_hat;
+  const Vec3& I_hat_E = pc.I_hat_E;
 
   // c(q) = cos θ = P̂ · R(q)·Î_E and its partials.
   const Vec3 u0 = jet.R * I_hat_E;
@@ -30,10 +66,8 @@ void compute_muscle_path(const MuscleParameters& m, double R, const OrientationJ
   for (int k = 0; k < 3; ++k) c_q[k] = P_hat.dot(jet.dR[k] * I_hat_E);
   const Vec3 theta_q = -c_q / s;
 
-  const double tP = std::sqrt(std::max(0.0, a * a - R * R));
-  const double tI = std::sqrt(std::max(0.0, b * b - R * R));
-  const double alphaP = std::acos(std::min(1.0, R / a));
-  const double alphaI = std::acos(std::min(1.0, R / b));
+  const double tP = pc.tangent_P, tI = pc.tangent_I;
+  const double alphaP = pc.alpha_P, alphaI = pc.alpha_I;
 
   double ell, dell, d2ell;
   out.wraps = theta > alphaP + alphaI;
@@ -48,7 +82,7 @@ void compute_muscle_path(const MuscleParameters& m, double R, const OrientationJ
     dell = a * b * s / ell;
     d2ell = (a * b * c - dell * dell) / ell;
   }
-  out.length = (P - m.p_OOri).norm() + ell;
+  out.length = pc.origin_to_pulley + ell;
   out.dlength_dq = dell * theta_q;
   // Torque per unit tension = ℓ'(θ)·unit(I × P) (derivation in docs/model.md §Muscle path).
   out.moment_arm_O = (dell / s) * u0.cross(P_hat);

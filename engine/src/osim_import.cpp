@@ -1113,6 +1113,8 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
 
   // Both eyes: the file's two muscled eyes, or the canonical right eye and its mirror image
   // (DESIGN.md §2).
+  update_path_constants(right);
+  update_path_constants(left);
   model.right = right;
   model.left = left;
   if (both)

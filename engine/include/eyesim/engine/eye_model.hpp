@@ -42,6 +42,19 @@ struct MuscleParameters {
   ForceVelocityParams force_velocity;
   TendonForceLengthParams tendon_force_length;
   MuscleCurves curves;  ///< derived from the four parameter sets above
+  /// The pose-independent parts of the path (norms, tangent lengths, tangent angles), derived from
+  /// p_OOri, p_OPul, p_EIns and the globe radius by update_path_constants (muscle_path.hpp).
+  /// compute_muscle_path uses them only while those inputs are exactly the ones they were derived
+  /// from (it compares), so an edit that forgets to refresh them costs speed, never correctness.
+  struct PathConstants {
+    Vec3 p_OOri = Vec3::Zero(), p_OPul = Vec3::Zero(), p_EIns = Vec3::Zero();
+    double globe_radius = -1;  ///< < 0: never derived
+    double pulley_distance = 0, insertion_distance = 0;  ///< a = |P|, b = |I| [m]
+    Vec3 P_hat = Vec3::Zero(), I_hat_E = Vec3::Zero();
+    double tangent_P = 0, tangent_I = 0;  ///< √(a² − R²), √(b² − R²) [m]
+    double alpha_P = 0, alpha_I = 0;      ///< acos(R/a), acos(R/b) [rad]
+    double origin_to_pulley = 0;          ///< |P − origin| [m]
+  } path_constants;
 };
 
 /// How the tissue's polynomial is applied (docs/model.md §Orbital tissue).

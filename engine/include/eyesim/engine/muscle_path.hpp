@@ -33,6 +33,12 @@ struct MusclePath {
 void compute_muscle_path(const MuscleParameters& m, double globe_radius, const OrientationJet& jet,
                          bool second_order, MusclePath& out);
 
+/// Derives m.path_constants from its points and `globe_radius` (the loaders, mirror_eye_model and
+/// the clinic's edits call it; see MuscleParameters::PathConstants).
+void update_path_constants(MuscleParameters& m, double globe_radius);
+/// The same for every muscle of `eye`.
+void update_path_constants(EyeModel& eye);
+
 /// All six paths of `eye` at pose q (first derivatives only, plus second if asked).
 void compute_muscle_paths(const EyeModel& eye, const FickAngles& q, bool second_order,
                           PerMuscle<MusclePath>& out);
