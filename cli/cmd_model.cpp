@@ -119,8 +119,16 @@ int run_model(const Argv& argv) {
   }
   std::printf("model %s: %s\nsource: %s\ninterpupillary distance %.1f mm\n", model.name.c_str(),
               model.description.c_str(), model.source.c_str(), model.interpupillary_distance * 1e3);
+  // A patient's eyes (e.g. exported and re-imported as .osim) need not be mirror images.
+  bool mirrored = model.left.globe_radius == model.right.globe_radius;
+  for (Muscle mu : kAllMuscles) {
+    const MuscleParameters &r = model.right.muscles[mu], &l = model.left.muscles[mu];
+    mirrored = mirrored && l.p_OOri == mirror_to_left(r.p_OOri) && l.p_OPul == mirror_to_left(r.p_OPul) &&
+               l.p_EIns == mirror_to_left(r.p_EIns);
+  }
   std::printf("frame: each eye's orbit frame, origin at its globe centre, axes x patient's right, "
-              "y forward, z up (mm); the left eye is the mirror image of the right\n");
+              "y forward, z up (mm); %s\n",
+              mirrored ? "the left eye is the mirror image of the right" : "each eye has its own geometry");
   print_eye(j["eyes"]["right"]);
   print_eye(j["eyes"]["left"]);
   if (!model.notes.empty()) {

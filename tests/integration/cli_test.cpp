@@ -626,6 +626,9 @@ TEST(Cli, ExportOsimReimportsTheModelAndThePatient) {
   ASSERT_EQ(show.code, 0) << show.err;
   const auto j = nlohmann::json::parse(show.out);
   EXPECT_EQ(j["model"], "eyesim-patient-r-esotropia-plan-post-op");
+  // The operated right eye is not the mirror image of the left, and the text says so.
+  EXPECT_NE(run("model show --model " + patient_file).out.find("each eye has its own geometry"), std::string::npos);
+  EXPECT_NE(run("model show").out.find("the left eye is the mirror image of the right"), std::string::npos);
   std::remove(model_file.c_str());
   std::remove(patient_file.c_str());
 }
