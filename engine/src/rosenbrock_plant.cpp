@@ -188,7 +188,10 @@ bool RosenbrockPlant::step(EyeState& s) {
   if (!std::isfinite(err)) err = 1e10;
   // Step-size rule for an O(h²) estimate of the local error.
   const double factor = std::clamp(0.9 / std::sqrt(std::max(err, 1e-10)), 0.2, 4.0);
-  if (err > 1.0) {
+  // The step across a located jump (≤ 2·kJumpWidth = 2e-10 s) is taken whatever its estimate says:
+  // its error is bounded by h·|Δẋ| (~1e-8 in activation) and no smaller step would remove it; at
+  // tight accuracies refusing it would shrink the step below kMinStep and stop the run.
+  if (err > 1.0 && !crosses_jump) {
     s.h = h * factor;
     if (s.jacobian_age > 0) s.jacobian_valid = false;  // retry with a fresh Jacobian
     return false;

@@ -200,6 +200,30 @@ TEST(Dynamics, DefaultIntegratorMatchesTightSimbodyReference) {
               speed_err * 180 / M_PI, 100 * speed_err / peak, peak * 180 / M_PI);
 }
 
+// At the tightest accuracy the CLI accepts (1e-9) ROS2 still runs through the pulse's jumps (the
+// step across a located jump is accepted; refusing it once stopped the run at the pulse onset) and
+// agrees with the tight Simbody reference far below the default's error.
+TEST(Dynamics, TightestAccuracyRunsThroughExcitationJumps) {
+  PulseStep p;
+  p.to = GazeDirection{deg(10), 0};
+  p.pulse_width = 0.0766;
+  const ExcitationFunction u = make_pulse_step(test::default_model().right, test::default_model().left, p);
+  SimulationOptions o;
+  o.accuracy = 1e-9;
+  o.simulate_left = false;
+  double failed_at = 0;
+  const auto X = simulate(test::default_model().right, test::default_model().left, u, 0.12, 200, o, &failed_at);
+  ASSERT_LT(failed_at, 0) << "failed at " << failed_at;
+  SimulationOptions ref;
+  ref.integrator = IntegratorKind::RungeKuttaMerson;
+  ref.accuracy = 1e-9;
+  ref.max_step = 1e-4;
+  ref.simulate_left = false;
+  const auto R = simulate(test::default_model().right, test::default_model().left, u, 0.12, 200, ref);
+  ASSERT_EQ(X.size(), R.size());
+  for (std::size_t i = 0; i < X.size(); ++i) EXPECT_NEAR(X[i].right.pose.h, R[i].right.pose.h, deg(1e-4)) << X[i].time;
+}
+
 // ROS2 reads samples off its dense output, so the output rate does not change the solution: a run
 // sampled at 100 Hz and at 1 kHz agree at the common times (same steps, same interpolant).
 TEST(Dynamics, OutputRateDoesNotChangeTheSolution) {
