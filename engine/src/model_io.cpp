@@ -72,6 +72,10 @@ void read_curves(const JsonObject& o, MuscleParameters& m) {
   if (o.has("force_velocity")) read_fv(o.object("force_velocity"), m.force_velocity);
   if (o.has("tendon_force_length")) read_tendon(o.object("tendon_force_length"), m.tendon_force_length);
   m.rigid_tendon = o.boolean_or("rigid_tendon", m.rigid_tendon);
+  // Every solver (statics, innervation, both integrators) models the tendon as rigid; an elastic
+  // one would be silently simulated as rigid, so it is refused until dynamics has fibre states.
+  if (!m.rigid_tendon)
+    throw InputError(o.child_path("rigid_tendon"), "elastic tendons are not implemented yet: must be true");
 }
 
 void build_curves_or_throw(MuscleParameters& m, const std::string& where) {

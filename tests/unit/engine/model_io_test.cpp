@@ -141,7 +141,9 @@ INSTANTIATE_TEST_SUITE_P(
                  [](json& j) { j["curves"]["active_force_length"]["transition_norm_fiber_length"] = 1.2; }, "curves",
                  "transition_norm_fiber_length"},
         BadField{"tau", [](json& j) { j["activation_dynamics"]["activation_time_constant_ms"] = 0; },
-                 "activation_dynamics.activation_time_constant_ms", "must be > 0"}),
+                 "activation_dynamics.activation_time_constant_ms", "must be > 0"},
+        BadField{"elastic_tendon", [](json& j) { j["curves"]["rigid_tendon"] = false; }, "curves.rigid_tendon",
+                 "not implemented"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST_P(BadModel, ErrorNamesTheJsonPath) {
