@@ -35,6 +35,19 @@ void BM_BinocularSaccade250ms(benchmark::State& state) {
 // Arg: IntegratorKind (0 Runge–Kutta–Merson, 2 CPodes, 3 ROS2 = the default), each at its default accuracy.
 BENCHMARK(BM_BinocularSaccade250ms)->Arg(3)->Arg(2)->Arg(0)->Unit(benchmark::kMillisecond);
 
+// The same saccade with every tendon elastic (strain 0.049 at F_max, fibre damping 0.1; ROS2).
+void BM_BinocularSaccade250msElasticTendons(benchmark::State& state) {
+  OculomotorModel m = model();
+  for (EyeModel* eye : {&m.right, &m.left})
+    for (Muscle mu : kAllMuscles) eye->muscles[mu].rigid_tendon = false;
+  PulseStep p;
+  p.to = GazeDirection{units::deg_to_rad(10), 0};
+  p.pulse_width = 0.0766;
+  const ExcitationFunction u = make_pulse_step(m.right, m.left, p, law());
+  for (auto _ : state) benchmark::DoNotOptimize(simulate(m.right, m.left, u, 0.25, 1000));
+}
+BENCHMARK(BM_BinocularSaccade250msElasticTendons)->Unit(benchmark::kMillisecond);
+
 void BM_BinocularMicrotremor1s(benchmark::State& state) {
   const ExcitationFunction hold = make_gaze_sequence(model().right, model().left, {{0, {0, 0}, false}}, law());
   const ExcitationFunction u = add_activation_noise(hold, 0.01, 80, 1, 1.0);

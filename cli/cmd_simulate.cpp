@@ -229,6 +229,10 @@ int run_simulate(const Argv& argv) {
     patient = clinical::build_patient_eyes(clinical::load_patient(*p), args.value_or("--scenario", "pre-op"));
   OculomotorModel model = patient ? patient->base : load_model_option(args);
   if (patient) model.right = patient->right.reference, model.left = patient->left.reference;
+  for (const EyeModel* eye : {&model.right, &model.left, patient ? &patient->right.model : &model.right,
+                              patient ? &patient->left.model : &model.left})
+    if (has_elastic_tendon(*eye) && so.integrator != IntegratorKind::Rosenbrock)
+      throw InputError("--integrator", "the model has elastic tendons, which only ros2 simulates");
   InnervationOptions law;
   law.objective = InnervationObjective::Tonic;
 

@@ -3,6 +3,8 @@
 #include <stdexcept>
 
 #include "eyesim/engine/dynamics.hpp"
+
+#include <Eigen/LU>
 #include "eyesim/engine/metabolics.hpp"
 #include "eyesim/engine/statics.hpp"
 #include "rosenbrock_plant.hpp"
@@ -48,6 +50,32 @@ struct Simulation::Impl {
   }
 };
 
+namespace {
+// The rest pose with elastic tendons: the rigid-tendon equilibrium, then Newton on the torque with
+// every fibre at rest (compute_static_fiber_length), Jacobian by central differences.
+FickAngles settle_with_elastic_tendons(const EyeModel& eye, const MuscleActivations& a) {
+  FickAngles q = solve_equilibrium(eye, a).pose;
+  auto torque = [&](const FickAngles& p) { return compute_plant_torque(eye, p, Vec3::Zero(), a, nullptr, true).torque_O; };
+  for (int it = 0; it < 20; ++it) {
+    const Vec3 t = torque(q);
+    if (t.norm() < 1e-13) break;
+    Mat3 J;
+    for (int k = 0; k < 3; ++k) {
+      FickAngles p = q, m = q;
+      const double d = 1e-7;
+      (k == 0 ? p.h : k == 1 ? p.v : p.t) += d;
+      (k == 0 ? m.h : k == 1 ? m.v : m.t) -= d;
+      J.col(k) = (torque(p) - torque(m)) / (2 * d);
+    }
+    const Vec3 dq = J.fullPivLu().solve(-t);
+    q.h += dq[0];
+    q.v += dq[1];
+    q.t += dq[2];
+  }
+  return q;
+}
+}  // namespace
+
 Simulation::Simulation(const EyeModel& right, const EyeModel& left, ExcitationFunction excitation,
                        const SimulationOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -64,8 +92,14 @@ Simulation::Simulation(const EyeModel& right, const EyeModel& left, ExcitationFu
     // Start settled: activations = excitations, at their static equilibrium, at rest.
     const std::optional<FickAngles>& given =
         eye->side == Side::Right ? options.initial_pose_right : options.initial_pose_left;
-    q_start.push_back(given ? *given : solve_equilibrium(*eye, eye->side == Side::Right ? ur : ul).pose);
+    const MuscleActivations& u0 = eye->side == Side::Right ? ur : ul;
+    if (given) q_start.push_back(*given);
+    else if (has_elastic_tendon(*eye)) q_start.push_back(settle_with_elastic_tendons(*eye, u0));
+    else q_start.push_back(solve_equilibrium(*eye, u0).pose);
   }
+  for (const EyeModel* eye : im.eyes)
+    if (has_elastic_tendon(*eye) && options.integrator != IntegratorKind::Rosenbrock)
+      throw std::invalid_argument("elastic tendons need the ros2 integrator (the Simbody plant has no fibre states)");
   Impl* self = &im;
   const bool damped = options.damped, frozen = options.frozen_activations;
   std::vector<MuscleActivations> a_start;
@@ -174,7 +208,7 @@ TrajectorySample Simulation::sample() const {
     for (Muscle m : kAllMuscles)
       es.metabolic_rate += compute_metabolic_rate(eye.muscles[m], eye.metabolics, es.excitation[m],
                                                   std::clamp(es.activation[m], 0.0, 1.0), t.norm_fiber_length[m],
-                                                  t.lengthening_speed[m], t.active_force[m], t.active_force_length[m])
+                                                  t.fiber_velocity[m], t.active_force[m], t.active_force_length[m])
                                .total;
   }
   return out;

@@ -66,16 +66,13 @@ void read_tendon(const JsonObject& o, TendonForceLengthParams& p) {
 // Curve parameters: the file's "curves" block, then a muscle's own "curves" block on top.
 void read_curves(const JsonObject& o, MuscleParameters& m) {
   o.allow_only({"active_force_length", "passive_force_length", "force_velocity",
-                "tendon_force_length", "rigid_tendon", "primary_norm_fiber_length", "provenance"});
+                "tendon_force_length", "rigid_tendon", "fiber_damping", "primary_norm_fiber_length", "provenance"});
   if (o.has("active_force_length")) read_active_fl(o.object("active_force_length"), m.active_force_length);
   if (o.has("passive_force_length")) read_passive_fl(o.object("passive_force_length"), m.passive_force_length);
   if (o.has("force_velocity")) read_fv(o.object("force_velocity"), m.force_velocity);
   if (o.has("tendon_force_length")) read_tendon(o.object("tendon_force_length"), m.tendon_force_length);
   m.rigid_tendon = o.boolean_or("rigid_tendon", m.rigid_tendon);
-  // Every solver (statics, innervation, both integrators) models the tendon as rigid; an elastic
-  // one would be silently simulated as rigid, so it is refused until dynamics has fibre states.
-  if (!m.rigid_tendon)
-    throw InputError(o.child_path("rigid_tendon"), "elastic tendons are not implemented yet: must be true");
+  if (o.has("fiber_damping")) m.fiber_damping = o.positive("fiber_damping");
 }
 
 void build_curves_or_throw(MuscleParameters& m, const std::string& where) {
@@ -232,6 +229,13 @@ OculomotorModel parse_model_json(std::string_view text, const std::string& sourc
     }
   }
   update_path_constants(eye);
+  for (Muscle mu : kAllMuscles)
+    if (!eye.muscles[mu].rigid_tendon) {
+      model.notes.push_back("elastic tendons (" + std::string(muscle_name(mu)) +
+                            " and others flagged): simulated by dynamics with the ros2 integrator; statics, "
+                            "innervation and the clinic treat every tendon as rigid");
+      break;
+    }
   model.right = eye;
   model.left = mirror_eye_model(eye);
   return model;

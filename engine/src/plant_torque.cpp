@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <stdexcept>
 #include <Eigen/LU>
 
 #include "eyesim/engine/dynamics.hpp"
@@ -11,6 +12,17 @@ namespace eyesim {
 
 PlantTorque compute_plant_torque(const EyeModel& eye, const FickAngles& q, const Vec3& w, const MuscleActivations& a,
                                  bool damped) {
+  return compute_plant_torque(eye, q, w, a, nullptr, damped);
+}
+
+bool has_elastic_tendon(const EyeModel& eye) {
+  for (Muscle m : kAllMuscles)
+    if (!eye.muscles[m].rigid_tendon) return true;
+  return false;
+}
+
+PlantTorque compute_plant_torque(const EyeModel& eye, const FickAngles& q, const Vec3& w, const MuscleActivations& a,
+                                 const PerMuscle<double>* fiber_length, bool damped) {
   PlantTorque out;
   OrientationJet jet;
   compute_orientation_jet(eye.side, q, false, jet);
@@ -22,14 +34,29 @@ PlantTorque compute_plant_torque(const EyeModel& eye, const FickAngles& q, const
     compute_muscle_path(eye.muscles[m], eye.globe_radius, jet, false, path);
     const double speed = path.dlength_dq.dot(qdot);
     const double act = std::clamp(a[m], 0.0, 1.0);
-    const MuscleTension t = compute_muscle_tension(eye.muscles[m], path.length, act, damped ? speed : 0.0, false);
-    out.tension[m] = t.tension;
+    out.moment_arm_O[m] = path.moment_arm_O;
     out.lengthening_speed[m] = speed;
+    if (!eye.muscles[m].rigid_tendon) {
+      // Elastic tendon: the tension is the tendon's, set by the fibre-length state (at rest if none
+      // is given); it does not depend on the activation directly.
+      if (!damped) throw std::invalid_argument("an elastic tendon needs the damped plant (its fibre velocity comes from f_V and damping)");
+      const double lm = fiber_length ? (*fiber_length)[m] : compute_static_fiber_length(eye.muscles[m], path.length, act);
+      const ElasticTendonMuscle e = compute_elastic_tendon_muscle(eye.muscles[m], path.length, lm, act);
+      out.tension[m] = e.tension;
+      out.fiber_velocity[m] = e.fiber_velocity;
+      out.norm_fiber_length[m] = e.norm_fiber_length;
+      out.active_force_length[m] = e.active_force_length;
+      out.active_force[m] = e.active_force;
+      out.torque_O += e.tension * path.moment_arm_O;
+      continue;
+    }
+    const MuscleTension t = compute_muscle_tension(eye.muscles[m], path.length, act, damped ? speed : 0.0, false);
+    out.fiber_velocity[m] = speed;
+    out.tension[m] = t.tension;
     out.norm_fiber_length[m] = t.norm_fiber_length;
     out.active_force_length[m] = t.active_force_length;
     out.active_force[m] = eye.muscles[m].max_isometric_force * eye.muscles[m].active_force_scale * act *
                           t.active_force_length * t.force_velocity;
-    out.moment_arm_O[m] = path.moment_arm_O;
     out.dtension_dactivation[m] = (a[m] > 0.0 && a[m] < 1.0) ? t.dtension_dactivation : 0.0;
     out.torque_O += t.tension * path.moment_arm_O;
   }

@@ -1,16 +1,22 @@
 #include "rosenbrock_plant.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <Eigen/LU>
 
+#include "eyesim/engine/muscle.hpp"
+#include "eyesim/engine/muscle_path.hpp"
+
 namespace eyesim::detail {
 namespace {
 
-constexpr int kN = 12;  // q (3), ω (3), a (6)
-using StateVec = Eigen::Matrix<double, kN, 1>;
-using StateMat = Eigen::Matrix<double, kN, kN>;
+// q (3), ω (3), a (6), and with an elastic tendon the six fibre lengths l_M [m] (kN + 6). Sizes are
+// dynamic with a fixed maximum: no allocation.
+constexpr int kN = 12, kMaxN = 18;
+using StateVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxN, 1>;
+using StateMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxN, kMaxN>;
 
 const double kGamma = 1.0 + 1.0 / std::sqrt(2.0);  // ROS2's γ (L-stable)
 
@@ -18,6 +24,9 @@ const double kGamma = 1.0 + 1.0 / std::sqrt(2.0);  // ROS2's γ (L-stable)
 // (0.03 rad ≈ 1.7° of pose, 3 rad/s ≈ 170 °/s of angular speed, 1 of activation) were chosen by
 // measurement against a tight Simbody reference (docs/model.md §Dynamics): looser pose and speed
 // scales let the slow post-saccadic drift accumulate 0.02–0.03° with 5 ms steps.
+// A fibre length's scale is a tenth of its tendon's stretch at F_max (strain_at_one_norm_force·l_ts,
+// e.g. 0.049·5 mm): the tendon turns a fibre-length error into a force error, so its stiffness sets
+// the tolerance (EyeState::scale).
 constexpr double kScale[kN] = {0.03, 0.03, 0.03, 3, 3, 3, 1, 1, 1, 1, 1, 1};
 
 // The q and ω columns of the Jacobian are finite differences, reused (ROS2 keeps its order with
@@ -29,6 +38,9 @@ constexpr double kJacobianPoseDrift = 0.1;        // [rad]
 constexpr double kJacobianSpeedDrift = 10.0;      // [rad/s]
 constexpr double kJacobianActivationDrift = 0.5;
 constexpr int kMaxJacobianAge = 1000;
+// With an elastic tendon the stiff fibre-length block changes with the state: a fresher Jacobian halves
+// the steps (measured: 1826 -> 795 on a 10° saccade) at the same cost.
+constexpr int kElasticJacobianAge = 10;
 
 // Excitation jumps (pulse onsets, gaze steps) are located on u alone, which is cheap, so that no
 // step straddles one: a change of more than kJumpSize across a step is bisected down to kJumpWidth;
@@ -44,15 +56,18 @@ constexpr double kFirstStep = 1e-4;    // [s]
 struct RosenbrockPlant::EyeState {
   int index = 0;
   const EyeModel* eye = nullptr;
+  int n = kN;            // state size: kN, or kMaxN with an elastic tendon
+  bool elastic = false;
+  std::array<double, kMaxN> scale{};  // error scales (kScale, then the fibre lengths')
   double inertia = 0;  // 2/5·m·r² [kg·m²]
   double t = 0, h = kFirstStep;
-  StateVec x = StateVec::Zero(), f = StateVec::Zero();  // state and ẋ at t
-  PlantTorque torque;                                   // at (t, x)
-  MuscleActivations u{};                                // excitation at t
-  double t_prev = 0;                                    // the last step: from (t_prev, x_prev, f_prev)
-  StateVec x_prev = StateVec::Zero(), f_prev = StateVec::Zero();
-  StateMat J = StateMat::Zero();
-  StateVec x_J = StateVec::Zero();
+  StateVec x, f;           // state and ẋ at t
+  PlantTorque torque;      // at (t, x)
+  MuscleActivations u{};   // excitation at t
+  double t_prev = 0;       // the last step: from (t_prev, x_prev, f_prev)
+  StateVec x_prev, f_prev;
+  StateMat J;
+  StateVec x_J;
   bool jacobian_valid = false;
   int jacobian_age = 0;
   int steps = 0, jacobians = 0;
@@ -98,7 +113,23 @@ RosenbrockPlant::RosenbrockPlant(RosenbrockSetup setup) : setup_(std::move(setup
     s.index = static_cast<int>(e);
     s.eye = setup_.eyes[e];
     s.inertia = 0.4 * s.eye->globe_mass * s.eye->globe_radius * s.eye->globe_radius;
+    s.elastic = has_elastic_tendon(*s.eye);
+    s.n = s.elastic ? kMaxN : kN;
+    s.x = s.f = s.x_prev = s.f_prev = s.x_J = StateVec::Zero(s.n);
+    s.J = StateMat::Zero(s.n, s.n);
+    for (int i = 0; i < kN; ++i) s.scale[i] = kScale[i];
+    for (int k = 0; k < kNumMuscles; ++k) {
+      const MuscleParameters& mp = s.eye->muscles.values[k];
+      s.scale[kN + k] = 0.1 * mp.tendon_force_length.strain_at_one_norm_force * mp.tendon_slack_length;
+    }
     const FickAngles& q = setup_.q_start[e];
+    if (s.elastic) {  // fibres at rest at the start pose
+      PerMuscle<MusclePath> paths;
+      compute_muscle_paths(*s.eye, q, false, paths);
+      for (int k = 0; k < kNumMuscles; ++k)
+        s.x[kN + k] = compute_static_fiber_length(s.eye->muscles.values[k], paths.values[k].length,
+                                                  setup_.a_start[e].values[k]);
+    }
     s.x[0] = q.h;
     s.x[1] = q.v;
     s.x[2] = q.t;
@@ -124,7 +155,10 @@ void RosenbrockPlant::evaluate(const EyeState& s, double t, const double* x, dou
   const Vec3 qdot = compute_angular_velocity_jacobian(eye.side, q).inverse() * w;
   PlantTorque local;
   PlantTorque& torque = pt ? *pt : local;
-  torque = compute_plant_torque(eye, q, w, a, setup_.damped);
+  PerMuscle<double> fiber_length;
+  if (s.elastic)
+    for (int k = 0; k < kNumMuscles; ++k) fiber_length.values[k] = x[kN + k];
+  torque = compute_plant_torque(eye, q, w, a, s.elastic ? &fiber_length : nullptr, setup_.damped);
   const Vec3 wdot = torque.torque_O / s.inertia;
   for (int i = 0; i < 3; ++i) {
     f[i] = qdot[i];
@@ -134,15 +168,21 @@ void RosenbrockPlant::evaluate(const EyeState& s, double t, const double* x, dou
     f[6 + k] = setup_.frozen_activations || setup_.prescribed_activations
                    ? 0.0
                    : compute_activation_rate(eye, u.values[k], a.values[k]);
+  if (s.elastic)
+    for (int k = 0; k < kNumMuscles; ++k)
+      f[kN + k] = eye.muscles.values[k].rigid_tendon ? 0.0 : torque.fiber_velocity.values[k];
 }
 
-// Forward differences in q and ω (the activation rows do not depend on them: zero by construction).
+// Forward differences in q and ω (the activation rows do not depend on them: zero by construction),
+// and with an elastic tendon also in the activations and fibre lengths (the fibre velocity's
+// dependence on them has no closed form here).
 void RosenbrockPlant::refresh_jacobian(EyeState& s) {
-  for (int j = 0; j < 6; ++j) {
+  for (int j = 0; j < s.n; ++j) {
+    if (j >= 6 && j < kN && !s.elastic) continue;
     StateVec xp = s.x;
-    const double dx = 1e-7 * std::max(kScale[j], std::abs(s.x[j]));
+    const double dx = (j >= kN ? 1e-5 * s.scale[j] : 1e-7 * std::max(s.scale[j], std::abs(s.x[j])));
     xp[j] += dx;
-    StateVec fp;
+    StateVec fp(s.n);
     evaluate(s, s.t, xp.data(), fp.data(), nullptr, nullptr);
     s.J.col(j) = (fp - s.f) / dx;
   }
@@ -154,8 +194,11 @@ void RosenbrockPlant::refresh_jacobian(EyeState& s) {
 
 // ∂ω̇/∂a_m = (∂T_m/∂a)·m_m/I and ∂ȧ_m/∂a_m, from the evaluation at the current state.
 void RosenbrockPlant::update_activation_columns(EyeState& s) {
-  s.J.rightCols<6>().setZero();
-  if (setup_.prescribed_activations) return;  // the a entries of the state are not used
+  if (setup_.prescribed_activations) {  // the a entries of the state are not used
+    s.J.middleCols(6, 6).setZero();
+    return;
+  }
+  s.J.block(0, 6, kN, 6).setZero();  // rows of q, ω, a; a fibre-length row keeps its difference
   for (Muscle m : kAllMuscles) {
     const int k = static_cast<int>(m);
     s.J.block<3, 1>(3, 6 + k) = s.torque.dtension_dactivation[m] * s.torque.moment_arm_O[m] / s.inertia;
@@ -166,25 +209,25 @@ void RosenbrockPlant::update_activation_columns(EyeState& s) {
 
 // One attempted step of eye s; returns true if accepted.
 bool RosenbrockPlant::step(EyeState& s) {
-  const bool stale = !s.jacobian_valid || s.jacobian_age >= kMaxJacobianAge ||
+  const bool stale = !s.jacobian_valid || s.jacobian_age >= (s.elastic ? kElasticJacobianAge : kMaxJacobianAge) ||
                      (s.x.head<3>() - s.x_J.head<3>()).cwiseAbs().maxCoeff() > kJacobianPoseDrift ||
                      (s.x.segment<3>(3) - s.x_J.segment<3>(3)).cwiseAbs().maxCoeff() > kJacobianSpeedDrift ||
-                     (s.x.tail<6>() - s.x_J.tail<6>()).cwiseAbs().maxCoeff() > kJacobianActivationDrift;
+                     (s.x.segment<6>(6) - s.x_J.segment<6>(6)).cwiseAbs().maxCoeff() > kJacobianActivationDrift;
   if (stale) refresh_jacobian(s);
   update_activation_columns(s);
   const double h = step_size(s);
   const bool crosses_jump = h < s.h && h <= 2 * kJumpWidth;
-  const Eigen::PartialPivLU<StateMat> W(StateMat::Identity() - kGamma * h * s.J);
+  const Eigen::PartialPivLU<StateMat> W(StateMat::Identity(s.n, s.n) - kGamma * h * s.J);
   const StateVec k1 = W.solve(s.f);
   const StateVec x1 = s.x + h * k1;
-  StateVec f1;
+  StateVec f1(s.n);
   evaluate(s, s.t + h, x1.data(), f1.data(), nullptr, nullptr);
   const StateVec k2 = W.solve(f1 - 2.0 * k1);
   const StateVec x_new = s.x + 1.5 * h * k1 + 0.5 * h * k2;
   const StateVec est = 0.5 * h * (k1 + k2);  // x_new − (x + h·k₁), the first-order solution
   double err = 0;
-  for (int i = 0; i < kN; ++i)
-    err = std::max(err, std::abs(est[i]) / (setup_.accuracy * (kScale[i] + std::abs(s.x[i]))));
+  for (int i = 0; i < s.n; ++i)
+    err = std::max(err, std::abs(est[i]) / (setup_.accuracy * (s.scale[i] + (i < kN ? std::abs(s.x[i]) : 0.0))));
   if (!std::isfinite(err)) err = 1e10;
   // Step-size rule for an O(h²) estimate of the local error.
   const double factor = std::clamp(0.9 / std::sqrt(std::max(err, 1e-10)), 0.2, 4.0);
@@ -201,7 +244,7 @@ bool RosenbrockPlant::step(EyeState& s) {
   s.f_prev = s.f;
   s.t += h;
   s.x = x_new;
-  if (setup_.prescribed_activations) s.x.tail<6>().setZero();
+  if (setup_.prescribed_activations) s.x.segment<6>(6).setZero();
   evaluate(s, s.t, s.x.data(), s.f.data(), &s.torque, &s.u);
   ++s.steps;
   ++s.jacobian_age;
@@ -213,7 +256,7 @@ bool RosenbrockPlant::step(EyeState& s) {
 }
 
 void RosenbrockPlant::state_at(const EyeState& s, double t, double* x_out) const {
-  Eigen::Map<StateVec> x(x_out);
+  Eigen::Map<Eigen::VectorXd> x(x_out, s.n);
   const double h = s.t - s.t_prev;
   if (t >= s.t || h <= 0) {
     x = s.x;
@@ -246,7 +289,7 @@ bool RosenbrockPlant::advance_to(double t) {
 void RosenbrockPlant::input_changed() {
   for (EyeState& s : eyes_) {
     if (s.t > time_) {
-      StateVec x;
+      StateVec x(s.n);
       state_at(s, time_, x.data());
       s.t = time_;
       s.x = x;
@@ -273,7 +316,7 @@ int RosenbrockPlant::jacobians_computed() const {
 }
 
 void RosenbrockPlant::read(int e, FickAngles& q, Vec3& w, MuscleActivations& a) const {
-  StateVec x;
+  StateVec x(eyes_[e].n);
   state_at(eyes_[e], time_, x.data());
   q = FickAngles{x[0], x[1], x[2]};
   w = x.segment<3>(3);
@@ -291,7 +334,12 @@ PlantTorque RosenbrockPlant::torque(int e) const {
   Vec3 w;
   MuscleActivations a;
   read(e, q, w, a);
-  return compute_plant_torque(*s.eye, q, w, a);
+  if (!s.elastic) return compute_plant_torque(*s.eye, q, w, a);
+  StateVec x(s.n);
+  state_at(s, time_, x.data());
+  PerMuscle<double> fiber_length;
+  for (int k = 0; k < kNumMuscles; ++k) fiber_length.values[k] = x[kN + k];
+  return compute_plant_torque(*s.eye, q, w, a, &fiber_length, true);
 }
 
 }  // namespace eyesim::detail

@@ -579,6 +579,25 @@ TEST(Cli, SimulateReplaysAnOpenSimRun) {
   EXPECT_EQ(run("simulate --excitations /nonexistent.sto").code, 2);
 }
 
+// A model file with elastic tendons: ros2 simulates it (the eye still lands), Simbody's integrators
+// are refused before any work, naming --integrator.
+TEST(Cli, SimulateElasticTendons) {
+  std::ifstream in(std::string(EYESIM_SOURCE_DIR) + "/engine/models/openeyesim-2016.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["curves"]["rigid_tendon"] = false;
+  const std::string path = ::testing::TempDir() + "eyesim_elastic_" + std::to_string(getpid()) + ".json";
+  std::ofstream(path) << j.dump();
+  const CliRun r = run("simulate --model " + path + " --saccade 10,0 --eyes right --rate 100 --format json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto out = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(out["rows"].back()[1].get<double>(), -10.0, 0.5);  // right_h_deg: abducted to the target
+  const CliRun refused = run("simulate --model " + path + " --saccade 10,0 --integrator cpodes");
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("--integrator"), std::string::npos);
+  EXPECT_EQ(refused.err.find("pulse"), std::string::npos);  // refused before solving anything
+  std::remove(path.c_str());
+}
+
 class SimulateBadInput : public ::testing::TestWithParam<BadArgs> {};
 INSTANTIATE_TEST_SUITE_P(
     Cases, SimulateBadInput,

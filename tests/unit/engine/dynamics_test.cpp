@@ -297,6 +297,57 @@ TEST(Dynamics, PrescribedActivationsReproduceTheRunTheyCameFrom) {
   EXPECT_THROW(Simulation(test::default_model().right, test::default_model().left, activations, o), std::invalid_argument);
 }
 
+// Elastic tendons (ROS2 only): the eye starts at rest where fibre, tendon and tissue balance (no
+// transient), and as the tendon stiffens and the fibre damping vanishes the saccade converges to
+// the rigid-tendon one — the limit the rigid model stands for. Simbody's plant and the undamped
+// plant refuse elastic tendons.
+EyeModel with_elastic_tendons(EyeModel eye, double strain, double fiber_damping) {
+  for (Muscle m : kAllMuscles) {
+    MuscleParameters& p = eye.muscles[m];
+    p.rigid_tendon = false;
+    p.tendon_force_length.strain_at_one_norm_force = strain;
+    p.fiber_damping = fiber_damping;
+    build_muscle_curves(p);
+  }
+  return eye;
+}
+
+TEST(Dynamics, ElasticTendonsStartAtRestAndTendToTheRigidLimit) {
+  PulseStep p;
+  p.to = GazeDirection{deg(10), 0};
+  p.pulse_width = 0.04;
+  const EyeModel& rigid_r = test::default_model().right;
+  const EyeModel& rigid_l = test::default_model().left;
+  const ExcitationFunction u = make_pulse_step(rigid_r, rigid_l, p);
+  SimulationOptions o;
+  o.simulate_left = false;
+  const auto rigid = simulate(rigid_r, rigid_l, u, 0.15, 1000, o);
+  double previous = 1e9;
+  for (double strain : {0.049, 0.01, 0.002}) {
+    const EyeModel elastic = with_elastic_tendons(rigid_r, strain, 1e-3);
+    double failed_at = 0;
+    const auto run = simulate(elastic, rigid_l, u, 0.15, 1000, o, &failed_at);
+    ASSERT_LT(failed_at, 0) << strain;
+    ASSERT_EQ(run.size(), rigid.size());
+    double before_onset = 0, worst = 0;
+    for (std::size_t i = 0; i < run.size(); ++i) {
+      if (run[i].time < p.onset) before_onset = std::max(before_onset, std::abs(run[i].right.pose.h - run[0].right.pose.h));
+      worst = std::max(worst, std::abs(run[i].right.pose.h - rigid[i].right.pose.h));
+    }
+    EXPECT_LT(before_onset, 1e-9) << "start-up transient, strain " << strain;
+    EXPECT_LT(worst, previous) << "not converging at strain " << strain;
+    previous = worst;
+  }
+  EXPECT_LT(previous, deg(0.1));
+  SimulationOptions simbody = o;
+  simbody.integrator = IntegratorKind::CPodes;
+  const EyeModel elastic = with_elastic_tendons(rigid_r, 0.049, 0.1);
+  EXPECT_THROW(Simulation(elastic, rigid_l, u, simbody), std::invalid_argument);
+  SimulationOptions undamped = o;
+  undamped.damped = false;
+  EXPECT_THROW(simulate(elastic, rigid_l, u, 0.02, 100, undamped), std::invalid_argument);
+}
+
 // Replacing the excitation mid-run (the closed-loop API) gives the run whose input switches at
 // that time: the integrator is put back at the switch time, not left past it.
 TEST(Dynamics, SetExcitationTakesEffectAtTheCurrentTime) {

@@ -142,8 +142,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "transition_norm_fiber_length"},
         BadField{"tau", [](json& j) { j["activation_dynamics"]["activation_time_constant_ms"] = 0; },
                  "activation_dynamics.activation_time_constant_ms", "must be > 0"},
-        BadField{"elastic_tendon", [](json& j) { j["curves"]["rigid_tendon"] = false; }, "curves.rigid_tendon",
-                 "not implemented"}),
+        BadField{"fiber_damping", [](json& j) { j["curves"]["fiber_damping"] = 0; }, "curves.fiber_damping",
+                 "must be > 0"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST_P(BadModel, ErrorNamesTheJsonPath) {

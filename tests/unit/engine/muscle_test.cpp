@@ -63,5 +63,29 @@ TEST(Muscle, SlackPathCarriesNoTension) {
   EXPECT_EQ(t.dtension_dlength, 0.0);
 }
 
+// Elastic tendon (Millard's equilibrium model): at the static fibre length the fibre's isometric
+// force equals the tendon's and the fibre does not move; a longer fibre (tendon less stretched than
+// the fibre pulls) shortens, a shorter one is pulled longer; a slack tendon carries nothing.
+TEST(ElasticTendon, StaticFibreLengthBalancesTendonAndFibre) {
+  MuscleParameters m = test::default_model().right.muscle(Muscle::LR);
+  m.rigid_tendon = false;
+  const double L = m.tendon_slack_length + m.optimal_fiber_length * (1.0 + m.curve_length_offset) + 0.5e-3;
+  for (double a : {0.05, 0.3, 1.0}) {
+    const double lm = compute_static_fiber_length(m, L, a);
+    const ElasticTendonMuscle rest = compute_elastic_tendon_muscle(m, L, lm, a);
+    EXPECT_NEAR(rest.fiber_velocity, 0, 1e-9) << a;
+    EXPECT_GT(rest.tension, 0);
+    // The tendon stretches by less than its strain at F_max while it carries less than F_max.
+    if (rest.tension < m.max_isometric_force) EXPECT_LT(L - lm, m.tendon_slack_length * 1.049);
+    EXPECT_GT(L - lm, m.tendon_slack_length);
+    EXPECT_LT(compute_elastic_tendon_muscle(m, L, lm + 1e-5, a).fiber_velocity, 0) << "longer fibre shortens";
+    EXPECT_GT(compute_elastic_tendon_muscle(m, L, lm - 1e-5, a).fiber_velocity, 0) << "shorter fibre lengthens";
+    // The tension is the tendon's: F_max·f_T(l_T/l_ts).
+    EXPECT_NEAR(rest.tension, m.max_isometric_force * m.curves.tendon_force_length((L - lm) / m.tendon_slack_length), 1e-12);
+  }
+  const double short_path = m.tendon_slack_length + 0.3 * m.optimal_fiber_length;
+  EXPECT_EQ(compute_elastic_tendon_muscle(m, short_path, short_path - m.tendon_slack_length, 0.5).tension, 0.0);
+}
+
 }  // namespace
 }  // namespace eyesim

@@ -25,13 +25,21 @@ struct PlantTorque {
   PerMuscle<double> active_force{};    ///< F_max·k_a·a·f_L·f_V [N]
   PerMuscle<double> active_force_length{};  ///< f_L at norm_fiber_length
   PerMuscle<Vec3> moment_arm_O{};      ///< torque per unit tension [m], in O
-  PerMuscle<double> dtension_dactivation{};  ///< ∂T/∂a [N] (0 where a is clamped)
+  PerMuscle<double> dtension_dactivation{};  ///< ∂T/∂a [N] (0 where a is clamped, and for an elastic tendon)
+  PerMuscle<double> fiber_velocity{};  ///< [m/s]: = lengthening_speed with a rigid tendon, l̇_M with an elastic one
 };
 /// Pure function (no Simbody): w_OE_O is the angular velocity [rad/s] in O. `damped` = false
 /// drops the velocity-dependent forces (force–velocity, tissue viscosity): the conservative plant
 /// used for the energy check.
 PlantTorque compute_plant_torque(const EyeModel& eye, const FickAngles& q, const Vec3& w_OE_O,
                                  const MuscleActivations& a, bool damped = true);
+/// The same with the fibre lengths [m] of the muscles with an elastic tendon (ignored for rigid
+/// ones; nullptr: each at rest, compute_static_fiber_length). Throws std::invalid_argument for an
+/// elastic tendon with damped = false.
+PlantTorque compute_plant_torque(const EyeModel& eye, const FickAngles& q, const Vec3& w_OE_O,
+                                 const MuscleActivations& a, const PerMuscle<double>* fiber_length, bool damped);
+/// Whether any muscle of `eye` has an elastic tendon (then only the ROS2 integrator simulates it).
+bool has_elastic_tendon(const EyeModel& eye);
 
 /// Potential energy [J] of the conservative plant (muscle elastic potentials at fixed activations +
 /// tissue), the counterpart of compute_plant_torque(..., damped = false).

@@ -36,7 +36,8 @@ struct MuscleParameters {
   /// the loader from the model's primary_norm_fiber_length (docs/model.md §Operating point);
   /// a fixed property of the muscle that clinical edits keep.
   double curve_length_offset = 0;
-  bool rigid_tendon = true;             ///< must be true: no solver models an elastic tendon yet (the loaders refuse false)
+  bool rigid_tendon = true;             ///< false: elastic tendon (dynamics with ROS2 only; statics assume rigid)
+  double fiber_damping = 0.1;           ///< β, elastic tendons only (OpenSim's Millard default)
   ActiveForceLengthParams active_force_length;
   PassiveForceLengthParams passive_force_length;
   ForceVelocityParams force_velocity;

@@ -31,4 +31,25 @@ struct MuscleTension {
 MuscleTension compute_muscle_tension(const MuscleParameters& muscle, double path_length,
                                      double a, double lengthening_speed = 0, bool with_potential = true);
 
+/// Elastic tendon (Millard 2012 equilibrium model, pennation 0; docs/model.md §Elastic tendon): the
+/// fibre length l_M is a state; the tendon is l_T = L − l_M and carries T = F_max·f_T(l_T/l_ts);
+/// the fibre velocity is the one at which the fibre force equals it,
+///   k_a·a·f_L(l~)·f_V(v~) + k_p·f_PE(l~) + β·v~ = f_T,   l~ = l_M/l_opt − δ,   v~ = l̇_M/(v_max·l_opt),
+/// unique because f_V increases and β (fiber_damping) > 0. A fibre at its minimum length does not
+/// shorten further.
+struct ElasticTendonMuscle {
+  double tension = 0;             ///< tendon force = fibre force [N]
+  double fiber_velocity = 0;      ///< l̇_M [m/s], negative = shortening
+  double norm_fiber_length = 0;   ///< l~
+  double active_force_length = 0; ///< f_L(l~)
+  double force_velocity = 1;      ///< f_V(v~)
+  double active_force = 0;        ///< F_max·k_a·a·f_L·f_V [N]
+};
+/// The state above for path length L [m], fibre length l_M [m] and activation a (clamped to [0, 1]).
+ElasticTendonMuscle compute_elastic_tendon_muscle(const MuscleParameters& muscle, double path_length,
+                                                  double fiber_length, double a);
+/// The fibre length [m] at rest (v~ = 0) for path length L and activation a: fibre force = tendon
+/// force; L − l_ts (a slack tendon) if the fibre pulls nothing there.
+double compute_static_fiber_length(const MuscleParameters& muscle, double path_length, double a);
+
 }  // namespace eyesim
