@@ -69,7 +69,8 @@ void print_eye(const nlohmann::json& e) {
               "l_opt  l_ts   F_max_g  v_max\n");
   auto v3 = [](const nlohmann::json& a) {
     char b[64];
-    std::snprintf(b, sizeof b, "(%6.2f, %6.2f, %6.2f)", a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
+    std::snprintf(b, sizeof b, "(%6.2f, %6.2f, %6.2f)", unsigned_zero(a[0].get<double>(), 2),
+                  unsigned_zero(a[1].get<double>(), 2), unsigned_zero(a[2].get<double>(), 2));
     return std::string(b);
   };
   for (Muscle m : kAllMuscles) {

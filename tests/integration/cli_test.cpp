@@ -187,6 +187,16 @@ TEST(Cli, ModelOptionAcceptsAnOsimFile) {
   EXPECT_NE(missing.err.find("/nonexistent.osim: cannot open .osim file"), std::string::npos) << missing.err;
 }
 
+// The mirrored left eye's zero coordinates print as 0.00, never -0.00 (UPAT v4's table).
+TEST(Cli, ModelShowTableHasNoNegativeZero) {
+  const CliRun r = run("model show --model " + std::string(EYESIM_SOURCE_DIR) +
+                       "/data/upat/UPAT_Eye_Model_Passive_Pulleys_v4.osim");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("0.00,"), std::string::npos);
+  EXPECT_EQ(r.out.find("-0.00,"), std::string::npos);
+  EXPECT_EQ(r.out.find("-0.00)"), std::string::npos);
+}
+
 TEST(Cli, ValidatePassesOnTheDefaultModel) {
   const CliRun r = run("validate --json");
   EXPECT_EQ(r.code, 0) << r.out;
