@@ -174,9 +174,9 @@ void write_muscle(Node forces, const std::string& name, Side s, const EyeModel& 
   add(m, "tendon_slack_length", p.tendon_slack_length + p.curve_length_offset * p.optimal_fiber_length);
   add(m, "pennation_angle_at_optimal", 0.0);
   add(m, "max_contraction_velocity", p.max_contraction_velocity);
-  add(m, "ignore_tendon_compliance", "true");
+  add(m, "ignore_tendon_compliance", p.rigid_tendon ? "true" : "false");
   add(m, "ignore_activation_dynamics", "false");
-  add(m, "fiber_damping", 0.0);
+  add(m, "fiber_damping", p.rigid_tendon ? 0.0 : p.fiber_damping);
   add(m, "default_activation", 0.0);
   add(m, "activation_time_constant", eye.activation_time_constant);
   add(m, "deactivation_time_constant", eye.deactivation_time_constant);
@@ -195,10 +195,17 @@ void check_eye(const EyeModel& eye) {
     throw InputError(s + "/tissue", "stiffness, cubic coefficient and viscosity must be >= 0");
   for (Muscle mu : kAllMuscles) {
     const MuscleParameters& p = eye.muscles[mu];
-    if (!p.rigid_tendon)
+    // An elastic tendon is OpenSim's compliant Millard muscle (with its fibre damping) exactly when
+    // the curves are read at the plain fibre length (δ = 0: with a compliant tendon δ cannot be folded
+    // into the tendon slack) and no passive companion is needed (it would have its own fibre state).
+    if (!p.rigid_tendon && p.curve_length_offset != 0)
       throw InputError(where(eye.side, mu, "rigid_tendon"),
-                       "is false: an elastic tendon cannot be exported exactly (OpenSim's elastic Millard muscle is "
-                       "an equilibrium model with fibre damping and a minimum activation); use a rigid tendon");
+                       "is false with a curve length offset (delta): OpenSim's compliant muscle reads its curves at "
+                       "the plain fibre length, so this elastic tendon has no exact counterpart");
+    if (!p.rigid_tendon && p.passive_force_scale != p.active_force_scale)
+      throw InputError(where(eye.side, mu, "rigid_tendon"),
+                       "is false with passive_force_scale != active_force_scale: the passive part would need its "
+                       "own fibre; no exact counterpart");
     if (!(p.activation_cap > 0 && p.activation_cap <= 1))
       throw InputError(where(eye.side, mu, "activation_cap"), "must be in (0, 1]");
     split_forces(eye.side, mu, p);  // throws for what has no counterpart

@@ -618,14 +618,19 @@ ReadMuscle read_millard_muscle(Node m) {
   if (!(p.activation_cap > 0)) fail(m.child("max_control"), "must be > 0");
   if (number_or(m, "pennation_angle_at_optimal", 0) != 0)
     fail(m.child("pennation_angle_at_optimal"), "pennate muscles are not supported (eyesim's fibres are parallel)");
-  if (!bool_or(m, "ignore_tendon_compliance", false))
-    fail(m.child("ignore_tendon_compliance") ? m.child("ignore_tendon_compliance") : m,
-         "elastic tendon (ignore_tendon_compliance false, OpenSim's default) is not supported: eyesim's tendons are rigid");
+  // A compliant tendon is eyesim's elastic tendon (Millard's equilibrium model, which needs fibre
+  // damping: dynamics with ros2 only); a rigid one must come without damping (eyesim's rigid model
+  // has none).
+  const bool compliant = !bool_or(m, "ignore_tendon_compliance", false);
+  const double damping = number_or(m, "fiber_damping", 0.1);
   if (bool_or(m, "ignore_activation_dynamics", false))
     fail(m.child("ignore_activation_dynamics"), "ignoring activation dynamics is not supported");
-  if (number_or(m, "fiber_damping", 0.1) != 0)
+  if (compliant && !(damping > 0))
     fail(m.child("fiber_damping") ? m.child("fiber_damping") : m,
-         "fibre damping (OpenSim's default 0.1 when absent) is not supported; set fiber_damping 0");
+         "an elastic tendon (ignore_tendon_compliance false) needs fiber_damping > 0 (eyesim's equilibrium model)");
+  if (!compliant && damping != 0)
+    fail(m.child("fiber_damping") ? m.child("fiber_damping") : m,
+         "fibre damping with a rigid tendon (OpenSim's default 0.1 when absent) is not supported; set fiber_damping 0");
   if (number_or(m, "minimum_activation", 0.01) != 0)
     fail(m.child("minimum_activation") ? m.child("minimum_activation") : m,
          "a minimum activation (OpenSim's default 0.01 when absent) is not supported; set minimum_activation 0");
@@ -633,7 +638,8 @@ ReadMuscle read_millard_muscle(Node m) {
   r.deactivation_tc = number_or(m, "deactivation_time_constant", 0.040);
   if (!(r.activation_tc > 0)) fail(m.child("activation_time_constant"), "must be > 0");
   if (!(r.deactivation_tc > 0)) fail(m.child("deactivation_time_constant"), "must be > 0");
-  p.rigid_tendon = true;
+  p.rigid_tendon = !compliant;
+  if (compliant) p.fiber_damping = damping;
   p.curve_length_offset = 0;  // OpenSim reads its curves at the plain fibre length
   read_curves(m, p);
   try {

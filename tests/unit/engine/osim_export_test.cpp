@@ -90,6 +90,7 @@ void expect_same_eye(const EyeModel& original, const EyeModel& got) {
     expect_rel(w.passive_force_scale, g.passive_force_scale, m + " passive_force_scale");
     EXPECT_EQ(g.curve_length_offset, w.curve_length_offset) << m;
     EXPECT_EQ(g.rigid_tendon, w.rigid_tendon) << m;
+    if (!w.rigid_tendon) EXPECT_EQ(g.fiber_damping, w.fiber_damping) << m;
     EXPECT_EQ(g.active_force_length, w.active_force_length) << m;
     EXPECT_EQ(g.passive_force_length, w.passive_force_length) << m;
     EXPECT_EQ(g.force_velocity, w.force_velocity) << m;
@@ -177,6 +178,36 @@ TEST(OsimExport, UpatV4RoundTripIsExact) {
   expect_same_eye(upat.right, back.model.right);
   expect_same_eye(upat.left, back.model.left);
   expect_same_behaviour(upat, back.model);
+}
+
+// UPAT v4 with every tendon elastic (δ = 0, as imported): written as OpenSim's compliant Millard muscle
+// with its fibre damping and read back the same, fields and the pulse–step to 1e-9 rad.
+TEST(OsimExport, ElasticTendonsRoundTripExactly) {
+  OculomotorModel upat = load_osim_model(kV4);
+  for (EyeModel* eye : {&upat.right, &upat.left})
+    for (Muscle mu : kAllMuscles) {
+      eye->muscles[mu].rigid_tendon = false;
+      eye->muscles[mu].fiber_damping = 0.2;
+    }
+  std::vector<std::string> warnings;
+  const OsimImport back = round_trip(upat, &warnings);
+  expect_same_eye(upat.right, back.model.right);
+  expect_same_eye(upat.left, back.model.left);
+  PulseStep p;
+  p.to = GazeDirection{deg(10), 0};
+  p.pulse_width = 0.03;
+  const ExcitationFunction u = make_pulse_step(upat.right, upat.left, p);
+  SimulationOptions o;
+  o.accuracy = 1e-7;
+  o.simulate_left = false;
+  const auto X = simulate(upat.right, upat.left, u, 0.06, 200, o), Y = simulate(back.model.right, back.model.left, u, 0.06, 200, o);
+  ASSERT_EQ(X.size(), Y.size());
+  for (std::size_t i = 0; i < X.size(); ++i) EXPECT_NEAR(X[i].right.pose.h, Y[i].right.pose.h, kPoseTolerance);
+  EXPECT_GT(std::abs(X.back().right.pose.h - X.front().right.pose.h), deg(1));  // it moved (2.4° by 60 ms)
+  // With a curve offset δ the compliant muscle has no exact counterpart: refused by name.
+  OculomotorModel ours = with_fick_tissue(test::default_model());
+  ours.right.muscles[Muscle::LR].rigid_tendon = false;
+  EXPECT_THROW(export_osim_model(ours), InputError);
 }
 
 // Our default model with the per-coordinate tissue law: its curve offset δ becomes tendon slack

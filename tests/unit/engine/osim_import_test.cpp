@@ -256,6 +256,22 @@ TEST(OsimImport, PartlySetOptionalCurvePropertiesAreRefused) {
             "stiffness_at_low_force, stiffness_at_one_norm_force and curviness must be all set or all empty (OpenSim's rule)");
 }
 
+// A compliant tendon (ignore_tendon_compliance false) is eyesim's elastic tendon with the file's fibre
+// damping; without damping it is refused (the equilibrium model needs it).
+TEST(OsimImport, CompliantTendonsBecomeElasticTendons) {
+  std::string v4 = slurp(kV4);
+  for (std::size_t at; (at = v4.find("<ignore_tendon_compliance>true</ignore_tendon_compliance>")) != std::string::npos;)
+    v4.replace(at, 57, "<ignore_tendon_compliance>false</ignore_tendon_compliance>");
+  EXPECT_NE(import_error(v4).find("needs fiber_damping > 0"), std::string::npos) << import_error(v4);
+  for (std::size_t at; (at = v4.find("<fiber_damping>0</fiber_damping>")) != std::string::npos;)
+    v4.replace(at, 32, "<fiber_damping>0.1</fiber_damping>");
+  const OsimImport imp = parse_osim_model(v4, "compliant.osim");
+  for (Muscle m : kAllMuscles) {
+    EXPECT_FALSE(imp.model.right.muscle(m).rigid_tendon) << muscle_name(m);
+    EXPECT_EQ(imp.model.right.muscle(m).fiber_damping, 0.1) << muscle_name(m);
+  }
+}
+
 // Anything physical we cannot represent names its element and says why.
 TEST(OsimImport, UnsupportedElementsAreNamedErrors) {
   const std::string v4 = slurp(kV4);
@@ -270,7 +286,7 @@ TEST(OsimImport, UnsupportedElementsAreNamedErrors) {
   EXPECT_EQ(import_error(replace_once(v4, "<fiber_damping>0</fiber_damping>\n\t\t\t\t\t<!--Assumed initial activation level if none is assigned.-->\n\t\t\t\t\t<default_activation>0</default_activation>\n\t\t\t\t\t<!--Assumed initial fiber length if none is assigned.-->\n\t\t\t\t\t<default_fiber_length>0.051299999999999998",
                                       "<fiber_damping>0.1</fiber_damping><default_fiber_length>0.051299999999999998")),
             "OpenSimDocument/Model/ForceSet/objects/Millard2012EquilibriumMuscle[name=r_Lateral_Rectus]/fiber_damping | "
-            "fibre damping (OpenSim's default 0.1 when absent) is not supported; set fiber_damping 0");
+            "fibre damping with a rigid tendon (OpenSim's default 0.1 when absent) is not supported; set fiber_damping 0");
   EXPECT_EQ(import_error(replace_once(v4, "<expression>-0.002225*q-34.5297*0.0001*q^3-1*0.002*qdot</expression>\n\t\t\t\t</ExpressionBasedCoordinateForce>\n\t\t\t\t<ExpressionBasedCoordinateForce name=\"sup_inf_tissue\">",
                                       "<expression>-0.002225*q-0.001*q^2</expression>\n\t\t\t\t</ExpressionBasedCoordinateForce>\n\t\t\t\t<ExpressionBasedCoordinateForce name=\"sup_inf_tissue\">")),
             "OpenSimDocument/Model/ForceSet/objects/ExpressionBasedCoordinateForce[name=add_adb_tissue]/expression | "
