@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include "eyesim/engine/excitation.hpp"
 #include "eyesim/engine/statics.hpp"
@@ -346,6 +347,44 @@ TEST(Dynamics, ElasticTendonsStartAtRestAndTendToTheRigidLimit) {
   SimulationOptions undamped = o;
   undamped.damped = false;
   EXPECT_THROW(simulate(elastic, rigid_l, u, 0.02, 100, undamped), std::invalid_argument);
+}
+
+// Whatever the input — random piecewise-constant excitations of all twelve muscles, jumping every
+// 2–40 ms — the default integrator neither fails nor produces a non-finite number, and no eye turns
+// faster than the seed's ~1000 °/s. Seeded; 40 runs, four of them with elastic tendons.
+TEST(Dynamics, RandomInputsNeverFailNorRunAway) {
+  std::mt19937 rng(20261212);
+  std::uniform_real_distribution<double> level(0.0, 1.0), gap(0.002, 0.04);
+  for (int run = 0; run < 40; ++run) {
+    std::vector<double> times{0};
+    std::vector<MuscleActivations> right(1), left(1);
+    for (Muscle m : kAllMuscles) right[0][m] = left[0][m] = 0.1;
+    while (times.back() < 0.3) {
+      times.push_back(times.back() + gap(rng));
+      MuscleActivations r, l;
+      for (Muscle m : kAllMuscles) r[m] = level(rng), l[m] = level(rng);
+      right.push_back(r);
+      left.push_back(l);
+    }
+    const ExcitationFunction u = [&](double t, MuscleActivations& r, MuscleActivations& l) {
+      const std::size_t i = std::upper_bound(times.begin(), times.end(), t) - times.begin() - 1;
+      r = right[i];
+      l = left[i];
+    };
+    const bool elastic = run % 10 == 9;
+    const EyeModel eye_r = elastic ? with_elastic_tendons(test::default_model().right, 0.049, 0.1) : test::default_model().right;
+    double failed_at = 0;
+    const auto traj = simulate(eye_r, test::default_model().left, u, 0.3, 500, {}, &failed_at);
+    ASSERT_LT(failed_at, 0) << "run " << run << " failed at " << failed_at;
+    for (const auto& x : traj)
+      for (const EyeSample* e : {&x.right, &x.left}) {
+        ASSERT_TRUE(std::isfinite(e->pose.h) && std::isfinite(e->pose.v) && std::isfinite(e->pose.t) &&
+                    std::isfinite(e->metabolic_rate))
+            << "run " << run << " t = " << x.time;
+        for (Muscle m : kAllMuscles) ASSERT_TRUE(std::isfinite(e->tension[m]));
+        EXPECT_LT(e->w_OE_O.norm(), deg(1000)) << "run " << run << " t = " << x.time;
+      }
+  }
 }
 
 // Replacing the excitation mid-run (the closed-loop API) gives the run whose input switches at
