@@ -136,6 +136,15 @@ std::string describe_input(const Args& args) {
   return "";
 }
 
+// A storage file named by a command-line option: errors name the option as well as the file.
+StorageTable read_storage_option(const std::string& option, const std::string& path) {
+  try {
+    return read_storage_file(path);
+  } catch (const InputError& e) {
+    throw InputError(option + " " + e.where(), e.reason());
+  }
+}
+
 // The trajectory as OpenSim states: per eye with OpenSim names, "<joint>/<coordinate>/value" and
 // "/speed" [rad, rad/s] and "<muscle>/activation"; eyesim's names for what the file did not name,
 // and eyesim's tension and metabolic columns after them.
@@ -249,7 +258,7 @@ int run_simulate(const Argv& argv) {
   } else if (const auto x = args.value("--excitations") ? args.value("--excitations") : args.value("--activations")) {
     const bool prescribed = !!args.value("--activations");
     const std::string option = prescribed ? "--activations" : "--excitations";
-    const StorageTable table = read_storage_file(*x);
+    const StorageTable table = read_storage_option(option, *x);
     const StorageMuscleColumns cols =
         find_storage_muscle_columns(table, model, prescribed ? "activation" : "excitation", option + " " + *x);
     for (const std::string& note : cols.notes) std::fprintf(stderr, "simulate: %s\n", note.c_str());
@@ -284,7 +293,8 @@ int run_simulate(const Argv& argv) {
   }
 
   if (const auto f = args.value("--initial-state")) {
-    const StorageInitialState start = read_storage_initial_state(read_storage_file(*f), model, "--initial-state " + *f);
+    const StorageInitialState start =
+        read_storage_initial_state(read_storage_option("--initial-state", *f), model, "--initial-state " + *f);
     if (!start.pose[0] && !start.pose[1]) throw InputError("--initial-state", *f + " has no coordinate columns");
     // An eye without columns starts as the mirror image of the other (conjugate).
     so.initial_pose_right = start.pose[0] ? start.pose[0] : start.pose[1];

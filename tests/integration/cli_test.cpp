@@ -586,7 +586,12 @@ TEST(Cli, SimulateReplaysAnOpenSimRun) {
   EXPECT_EQ(none.code, 2);
   EXPECT_NE(none.err.find(ours), std::string::npos) << none.err;
   std::remove(ours.c_str());
-  EXPECT_EQ(run("simulate --excitations /nonexistent.sto").code, 2);
+  const CliRun missing = run("simulate --excitations /nonexistent.sto");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("--excitations /nonexistent.sto"), std::string::npos) << missing.err;
+  const CliRun no_state = run("simulate --hold 0,0 --initial-state /nonexistent.sto");
+  EXPECT_EQ(no_state.code, 2);
+  EXPECT_NE(no_state.err.find("--initial-state"), std::string::npos) << no_state.err;
 }
 
 // A model file with elastic tendons: ros2 simulates it (the eye still lands), Simbody's integrators
