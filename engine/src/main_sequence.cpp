@@ -25,7 +25,11 @@ std::vector<SaccadeMetrics> compute_main_sequence(const OculomotorModel& model, 
     m.amplitude_deg = a;
     double t_on = -1, t_off = -1;
     for (const auto& s : traj) {
-      const double v = units::rad_to_deg(s.right.w_OE_O.norm());
+      // Gaze speed: the rate at which the line of sight turns, |ω − (ω·l)l| — what video-oculography
+      // measures; rotation about the line of sight (torsion) does not move the gaze.
+      const Vec3 l = compute_line_of_sight(compute_R_OE(Side::Right, s.right.pose));
+      const Vec3& w = s.right.w_OE_O;
+      const double v = units::rad_to_deg((w - w.dot(l) * l).norm());
       m.peak_velocity_dps = std::max(m.peak_velocity_dps, v);
       if (t_on < 0 && v > 20) t_on = s.time;
       if (t_on >= 0 && t_off < 0 && s.time > t_on + 0.002 && v < 20) t_off = s.time;

@@ -11,8 +11,8 @@ namespace eyesim {
 
 struct SaccadeMetrics {
   double amplitude_deg = 0;      ///< commanded, + towards the right eye's abduction (gaze az)
-  double peak_velocity_dps = 0;  ///< peak angular speed |ω| [°/s]
-  double duration_ms = 0;        ///< time with speed above 20 °/s [ms]
+  double peak_velocity_dps = 0;  ///< peak gaze speed |ω − (ω·l)l| of the line of sight l [°/s] (VOG's measure)
+  double duration_ms = 0;        ///< time with gaze speed above 20 °/s [ms]
   double landing_error_deg = 0;  ///< gaze az at 0.4 s minus the target [°]
 };
 
