@@ -145,10 +145,20 @@ ExcitationFunction make_pulse_step(const EyeModel& right, const EyeModel& left, 
                                    const InnervationOptions& law) {
   const Commands start = commands_for(right, left, p.from, law);
   const Commands step = commands_for(right, left, p.to, law);
+  // The brainstem has separate burst generators for the horizontal (PPRF: abducens, and the medial
+  // rectus through the MLF) and the vertical–torsional components (riMLF: the cyclovertical muscles).
+  // So the horizontal recti get the pulse gain in proportion to the saccade's horizontal component and
+  // the cyclovertical muscles in proportion to its vertical one; a muscle of the other group changes
+  // straight to its step level (no gain on the small Listing adjustments, which made a torsional pulse).
+  const double daz = std::abs(p.to.az - p.from.az), del = std::abs(p.to.el - p.from.el);
+  const double total = daz + del;
+  const double gain_h = total > 0 ? p.pulse_gain * daz / total : 0.0;
+  const double gain_v = total > 0 ? p.pulse_gain * del / total : 0.0;
   Commands pulse;
   for (Muscle m : kAllMuscles) {
-    pulse.right[m] = std::clamp(step.right[m] + p.pulse_gain * (step.right[m] - start.right[m]), 0.0, 1.0);
-    pulse.left[m] = std::clamp(step.left[m] + p.pulse_gain * (step.left[m] - start.left[m]), 0.0, 1.0);
+    const double g = (m == Muscle::LR || m == Muscle::MR) ? gain_h : gain_v;
+    pulse.right[m] = std::clamp(step.right[m] + g * (step.right[m] - start.right[m]), 0.0, 1.0);
+    pulse.left[m] = std::clamp(step.left[m] + g * (step.left[m] - start.left[m]), 0.0, 1.0);
   }
   const double t0 = p.onset, t1 = p.onset + p.pulse_width;
   return [start, step, pulse, t0, t1](double t, MuscleActivations& r, MuscleActivations& l) {
