@@ -27,6 +27,7 @@ PlantTorque compute_plant_torque(const EyeModel& eye, const FickAngles& q, const
   OrientationJet jet;
   compute_orientation_jet(eye.side, q, false, jet);
   const Vec3 qdot = compute_angular_velocity_jacobian(eye.side, q).inverse() * w;
+  out.qdot = qdot;
   const OrbitalTissueLoad tissue = compute_orbital_tissue(eye, q, jet.R);
   out.torque_O = tissue.torque_O + (damped ? compute_tissue_damping_torque(eye, q, w) : Vec3::Zero());
   for (Muscle m : kAllMuscles) {

@@ -152,7 +152,6 @@ void RosenbrockPlant::evaluate(const EyeState& s, double t, const double* x, dou
   if (u_out) *u_out = u;
   MuscleActivations a;
   for (int k = 0; k < kNumMuscles; ++k) a.values[k] = setup_.prescribed_activations ? u.values[k] : x[6 + k];
-  const Vec3 qdot = compute_angular_velocity_jacobian(eye.side, q).inverse() * w;
   PlantTorque local;
   PlantTorque& torque = pt ? *pt : local;
   PerMuscle<double> fiber_length;
@@ -161,7 +160,7 @@ void RosenbrockPlant::evaluate(const EyeState& s, double t, const double* x, dou
   torque = compute_plant_torque(eye, q, w, a, s.elastic ? &fiber_length : nullptr, setup_.damped);
   const Vec3 wdot = torque.torque_O / s.inertia;
   for (int i = 0; i < 3; ++i) {
-    f[i] = qdot[i];
+    f[i] = torque.qdot[i];
     f[3 + i] = wdot[i];
   }
   for (int k = 0; k < kNumMuscles; ++k)

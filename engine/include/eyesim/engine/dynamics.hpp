@@ -19,6 +19,7 @@ using ExcitationFunction = std::function<void(double t, MuscleActivations& right
 /// Net torque on one globe and what it is made of, at a pose, angular velocity and activations.
 struct PlantTorque {
   Vec3 torque_O = Vec3::Zero();        ///< muscles + tissue elastic + tissue viscous [N·m], in O
+  Vec3 qdot = Vec3::Zero();            ///< Fick angle rates J⁻¹ω [rad/s] (computed for the path speeds)
   PerMuscle<double> tension{};         ///< [N]
   PerMuscle<double> lengthening_speed{};  ///< dL/dt [m/s], negative = shortening
   PerMuscle<double> norm_fiber_length{};
