@@ -88,6 +88,7 @@ std::vector<ValidationRow> run_opensim_crosscheck() {
   std::vector<ValidationRow> rows;
   const std::string source = "OpenSim 4.0 run of UPAT v4 (Filip et al. 2018; data/upat/)";
   for (const bool prescribed : {false, true}) {
+    const std::size_t first_row = rows.size();
     const OpenSimReplay r = replay_opensim_run(run.imported, run.controls, run.states, prescribed);
     const std::string mode = prescribed ? "prescribed activations" : "recorded controls";
     const std::string id = prescribed ? "opensim.upat_v4.activations." : "opensim.upat_v4.controls.";
@@ -102,8 +103,8 @@ std::vector<ValidationRow> run_opensim_crosscheck() {
       rows.push_back(make_validation_row(id + "activation.max", "UPAT replay (" + mode + "): max activation difference",
                                          "1", r.activation_max_difference, 0, 0.01, source,
                                          "first-order activation dynamics of Millard2012EquilibriumMuscle"));
-    if (!r.completed)
-      for (ValidationRow& row : rows) row.pass = false;
+    if (!r.completed)  // an integrator failure fails this replay's rows, not the other's
+      for (std::size_t i = first_row; i < rows.size(); ++i) rows[i].pass = false;
   }
   return rows;
 }
