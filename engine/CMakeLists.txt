@@ -1,44 +1,44 @@
 file(GLOB EYESIM_MODEL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/models/*.json)
 set(EMBEDDED_MODELS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_models.cpp)
-eyesim_embed_files(OUT ${EMBEDDED_MODELS_CPP} HEADER embedded_models.hpp FUNCTION embedded_model_files COMMENT "Embedding model files" FILES ${EYESIM_MODEL_FILES})
+eyesim_embed_files(OUT ${EMBEDDED_MODELS_CPP} HEADER model/embedded_models.hpp FUNCTION embedded_model_files COMMENT "Embedding model files" FILES ${EYESIM_MODEL_FILES})
 
 set(EMBEDDED_REFERENCE_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_reference.cpp)
 set(UPAT_DIR ${PROJECT_SOURCE_DIR}/data/upat)
-eyesim_embed_files(OUT ${EMBEDDED_REFERENCE_CPP} HEADER embedded_reference.hpp FUNCTION embedded_reference_files
+eyesim_embed_files(OUT ${EMBEDDED_REFERENCE_CPP} HEADER validation/embedded_reference.hpp FUNCTION embedded_reference_files
   COMMENT "Embedding the UPAT OpenSim reference run"
   FILES ${UPAT_DIR}/UPAT_Eye_Model_Passive_Pulleys_v4.osim ${UPAT_DIR}/UPAT_Eye_Model_Passive_Pulleys_v4_Controls_v4.sto
         ${UPAT_DIR}/UPAT_Eye_Model_Passive_Pulleys_v4_States_v4.sto)
 
-configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+configure_file(src/model/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 
 add_library(eyesim_engine
-  src/errors.cpp
-  src/atomic_file.cpp
-  src/frames.cpp
-  src/curves.cpp
-  src/muscle_curves.cpp
-  src/muscle.cpp
-  src/muscle_path.cpp
-  src/orbital_tissue.cpp
-  src/eye_model.cpp
-  src/model_io.cpp
-  src/storage_file.cpp
-  src/osim_import.cpp
-  src/osim_export.cpp
-  src/statics.cpp
-  src/metabolics.cpp
-  src/box_qp.cpp
-  src/innervation.cpp
-  src/innervation_ipopt.cpp
-  src/validation.cpp
-  src/plant_torque.cpp
-  src/dynamics.cpp
-  src/excitation.cpp
-  src/storage_excitation.cpp
-  src/opensim_replay.cpp
-  src/main_sequence.cpp
-  src/simbody_plant.cpp
-  src/rosenbrock_plant.cpp
+  src/model/errors.cpp
+  src/model/atomic_file.cpp
+  src/plant/frames.cpp
+  src/plant/curves.cpp
+  src/plant/muscle_curves.cpp
+  src/plant/muscle.cpp
+  src/plant/muscle_path.cpp
+  src/plant/orbital_tissue.cpp
+  src/model/eye_model.cpp
+  src/model/model_io.cpp
+  src/interop/storage_file.cpp
+  src/interop/osim_import.cpp
+  src/interop/osim_export.cpp
+  src/solvers/statics.cpp
+  src/plant/metabolics.cpp
+  src/solvers/box_qp.cpp
+  src/solvers/innervation.cpp
+  src/solvers/innervation_ipopt.cpp
+  src/validation/validation.cpp
+  src/plant/plant_torque.cpp
+  src/dynamics/dynamics.cpp
+  src/dynamics/excitation.cpp
+  src/interop/storage_excitation.cpp
+  src/validation/opensim_replay.cpp
+  src/dynamics/main_sequence.cpp
+  src/dynamics/simbody_plant.cpp
+  src/dynamics/rosenbrock_plant.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   ${EMBEDDED_MODELS_CPP}
   ${EMBEDDED_REFERENCE_CPP})
@@ -51,6 +51,6 @@ target_link_libraries(eyesim_engine
 # Debian's Simbody 3.7 was compiled without NDEBUG and its State layout depends on it: every source
 # that includes a Simbody header is compiled without NDEBUG in every build type (debian-deps.md §0).
 # Its headers are also not C++20-clean (GCC 12: ambiguous rewritten operator==), so the one Simbody
-# source is compiled as C++17 behind a plain bridge header (src/simbody_plant.hpp).
-set_source_files_properties(src/simbody_plant.cpp PROPERTIES COMPILE_OPTIONS "-std=gnu++17;-UNDEBUG;-Wno-conversion;-Wno-shadow;-Wno-pedantic")
+# source is compiled as C++17 behind a plain bridge header (src/dynamics/simbody_plant.hpp).
+set_source_files_properties(src/dynamics/simbody_plant.cpp PROPERTIES COMPILE_OPTIONS "-std=gnu++17;-UNDEBUG;-Wno-conversion;-Wno-shadow;-Wno-pedantic")
 target_compile_options(eyesim_engine PRIVATE ${EYESIM_WARNINGS})

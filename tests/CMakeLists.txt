@@ -2,23 +2,23 @@ include(GoogleTest)
 
 # Unit tests of the engine, one file per engine source (tests/unit/engine/<name>_test.cpp).
 add_executable(engine_unit_tests
-  unit/engine/atomic_file_test.cpp
-  unit/engine/excitation_test.cpp
-  unit/engine/frames_test.cpp
-  unit/engine/main_sequence_test.cpp
-  unit/engine/curves_test.cpp
-  unit/engine/muscle_test.cpp
-  unit/engine/muscle_path_test.cpp
-  unit/engine/orbital_tissue_test.cpp
-  unit/engine/statics_test.cpp
-  unit/engine/model_io_test.cpp
-  unit/engine/storage_file_test.cpp
-  unit/engine/osim_import_test.cpp
-  unit/engine/osim_export_test.cpp
-  unit/engine/innervation_test.cpp
-  unit/engine/metabolics_test.cpp
-  unit/engine/dynamics_test.cpp
-  unit/engine/storage_excitation_test.cpp)
+  unit/engine/model/atomic_file_test.cpp
+  unit/engine/dynamics/excitation_test.cpp
+  unit/engine/plant/frames_test.cpp
+  unit/engine/dynamics/main_sequence_test.cpp
+  unit/engine/plant/curves_test.cpp
+  unit/engine/plant/muscle_test.cpp
+  unit/engine/plant/muscle_path_test.cpp
+  unit/engine/plant/orbital_tissue_test.cpp
+  unit/engine/solvers/statics_test.cpp
+  unit/engine/model/model_io_test.cpp
+  unit/engine/interop/storage_file_test.cpp
+  unit/engine/interop/osim_import_test.cpp
+  unit/engine/interop/osim_export_test.cpp
+  unit/engine/solvers/innervation_test.cpp
+  unit/engine/plant/metabolics_test.cpp
+  unit/engine/dynamics/dynamics_test.cpp
+  unit/engine/interop/storage_excitation_test.cpp)
 target_include_directories(engine_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(engine_unit_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(engine_unit_tests PRIVATE eyesim_engine nlohmann_json::nlohmann_json pugixml::pugixml GTest::gtest_main)
@@ -65,7 +65,7 @@ if(EYESIM_CLANGXX)
             -I${PROJECT_SOURCE_DIR}/clinical/include -I${PROJECT_SOURCE_DIR}/engine/include
             -I${PROJECT_SOURCE_DIR}/clinical/src -I/usr/include/eigen3
             ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/patient_fuzz.cpp ${PROJECT_SOURCE_DIR}/clinical/src/patient.cpp
-            ${PROJECT_SOURCE_DIR}/engine/src/atomic_file.cpp
+            ${PROJECT_SOURCE_DIR}/engine/src/model/atomic_file.cpp
             ${PROJECT_BINARY_DIR}/clinical/embedded_patients.cpp -o ${FUZZ_EXE}
     DEPENDS fuzz/patient_fuzz.cpp ${PROJECT_SOURCE_DIR}/clinical/src/patient.cpp
             ${PROJECT_BINARY_DIR}/clinical/embedded_patients.cpp

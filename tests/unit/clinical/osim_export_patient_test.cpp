@@ -1,4 +1,4 @@
-// A patient's edited eyes exported for OpenSim (engine/src/osim_export.cpp, `eyesim export osim
+// A patient's edited eyes exported for OpenSim (engine/src/interop/osim_export.cpp, `eyesim export osim
 // --patient`): an OpenSim user who loads the file gets this patient's mechanics — the palsied cap,
 // the restricted muscle's passive stiffness, the operated geometry — in each eye separately.
 #include <gtest/gtest.h>

@@ -59,7 +59,7 @@ double compute_activation_rate(const EyeModel& eye, Muscle m, double u, double a
 double compute_activation_rate_derivative(const EyeModel& eye, Muscle m, double u, double a);
 
 /// Simbody's Runge–Kutta–Merson, semi-explicit Euler 2 and CPodes BDF; or the engine's own
-/// Rosenbrock–W (ROS2) integrator of the same equations (engine/src/rosenbrock_plant.hpp).
+/// Rosenbrock–W (ROS2) integrator of the same equations (engine/src/dynamics/rosenbrock_plant.hpp).
 enum class IntegratorKind { RungeKuttaMerson, SemiExplicitEuler2, CPodes, Rosenbrock };
 std::string_view integrator_name(IntegratorKind k);
 /// The accuracy each integrator was validated at: 3e-3 for ROS2, 1e-4 for Simbody's.

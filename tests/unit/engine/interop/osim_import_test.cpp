@@ -1,4 +1,4 @@
-// Import of OpenSim eye models (engine/src/osim_import.cpp), checked on the UPAT model files
+// Import of OpenSim eye models (engine/src/interop/osim_import.cpp), checked on the UPAT model files
 // (reference/upat/): the numbers OpenSim would simulate reach our model unchanged, the frame is
 // mapped in one place, and what we cannot represent is refused with the XML element named.
 #include "eyesim/engine/osim_import.hpp"

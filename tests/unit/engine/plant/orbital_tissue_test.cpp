@@ -1,4 +1,4 @@
-// Orbital tissue (engine/src/orbital_tissue.cpp): the seed's eq. 3 law, its direction, and the
+// Orbital tissue (engine/src/plant/orbital_tissue.cpp): the seed's eq. 3 law, its direction, and the
 // potential-energy derivatives used by statics.
 #include "eyesim/engine/orbital_tissue.hpp"
 

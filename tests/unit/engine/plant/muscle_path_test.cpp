@@ -1,4 +1,4 @@
-// Muscle paths over the globe (engine/src/muscle_path.cpp): analytic length derivatives against
+// Muscle paths over the globe (engine/src/plant/muscle_path.cpp): analytic length derivatives against
 // finite differences, moment arms, the wrap/no-wrap switch, and geometric bounds.
 #include "eyesim/engine/muscle_path.hpp"
 

@@ -1,4 +1,4 @@
-// Hill muscle with a rigid tendon (engine/src/muscle.cpp).
+// Hill muscle with a rigid tendon (engine/src/plant/muscle.cpp).
 #include "eyesim/engine/muscle.hpp"
 
 #include <gtest/gtest.h>

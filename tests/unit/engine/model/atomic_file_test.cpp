@@ -1,4 +1,4 @@
-// Atomic writes of user data (engine/src/atomic_file.cpp): the old file or the new one, never half,
+// Atomic writes of user data (engine/src/model/atomic_file.cpp): the old file or the new one, never half,
 // and a refused write is a WriteError naming the path, with no temporary left behind.
 #include "eyesim/engine/atomic_file.hpp"
 

@@ -1,4 +1,4 @@
-// Millard 2012 curves (engine/src/curves.cpp, engine/src/muscle_curves.cpp) against the check
+// Millard 2012 curves (engine/src/plant/curves.cpp, engine/src/plant/muscle_curves.cpp) against the check
 // values of reference/model-physics.md §2.3–2.5, which were computed from OpenSim's formulas by an
 // independent re-implementation.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The main-sequence measurement (engine/src/main_sequence.cpp): saccades land and hold, bigger
+// The main-sequence measurement (engine/src/dynamics/main_sequence.cpp): saccades land and hold, bigger
 // saccades are faster at their peak (saturating), and amplitudes outside (0, 40] are refused by name.
 #include "eyesim/engine/main_sequence.hpp"
 

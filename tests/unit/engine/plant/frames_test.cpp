@@ -1,4 +1,4 @@
-// Frames, Fick angles, Listing's law and the left/right mirror (engine/src/frames.cpp).
+// Frames, Fick angles, Listing's law and the left/right mirror (engine/src/plant/frames.cpp).
 #include "eyesim/engine/frames.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Umberger 2003 metabolics (engine/src/metabolics.cpp).
+// Umberger 2003 metabolics (engine/src/plant/metabolics.cpp).
 #include "eyesim/engine/metabolics.hpp"
 
 #include <gtest/gtest.h>

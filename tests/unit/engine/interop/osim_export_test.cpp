@@ -1,4 +1,4 @@
-// Export of eyesim models as OpenSim models (engine/src/osim_export.cpp): what an OpenSim user
+// Export of eyesim models as OpenSim models (engine/src/interop/osim_export.cpp): what an OpenSim user
 // loads is our model — export, import and the same parameters, the same statics and the same
 // dynamics come back; what cannot be exact is refused or announced.
 #include "eyesim/engine/osim_export.hpp"

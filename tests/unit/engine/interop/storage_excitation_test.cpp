@@ -1,4 +1,4 @@
-// Muscle inputs from storage files (engine/src/storage_excitation.cpp): which columns feed which
+// Muscle inputs from storage files (engine/src/interop/storage_excitation.cpp): which columns feed which
 // muscle, the conjugate rule for an eye without columns, errors that name the column, and the
 // initial state of a replay.
 #include "eyesim/engine/storage_excitation.hpp"

@@ -1,4 +1,4 @@
-// Input construction (engine/src/excitation.cpp): the pursuit command leads the target by T·speed
+// Input construction (engine/src/dynamics/excitation.cpp): the pursuit command leads the target by T·speed
 // along the motion for exactly the ramp's duration, and degenerate pursuits are refused.
 #include "eyesim/engine/excitation.hpp"
 

@@ -1,4 +1,4 @@
-// Static equilibrium (engine/src/statics.cpp): what a physiologist checks first — each muscle's
+// Static equilibrium (engine/src/solvers/statics.cpp): what a physiologist checks first — each muscle's
 // direction of action, left/right mirror symmetry, rest position, monotone recruitment — plus the
 // solver's own contract (convergence, analytic Hessian, no NaN).
 #include "eyesim/engine/statics.hpp"

@@ -1,4 +1,4 @@
-// Forward dynamics (engine/src/dynamics.cpp; Simbody in simbody_plant.cpp, the engine's ROS2 in
+// Forward dynamics (engine/src/dynamics/dynamics.cpp; Simbody in simbody_plant.cpp, the engine's ROS2 in
 // rosenbrock_plant.cpp): the checks a physiologist makes before trusting a simulation — no start-up
 // transient, a long damped run settles where statics says, both eyes mirror, the frictionless plant
 // conserves energy, passive return is overdamped, integrators agree — and the checks of the native

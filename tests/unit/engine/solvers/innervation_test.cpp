@@ -1,4 +1,4 @@
-// Minimum-effort innervation (engine/src/innervation.cpp, box_qp.cpp, innervation_ipopt.cpp):
+// Minimum-effort innervation (engine/src/solvers/innervation.cpp, box_qp.cpp, innervation_ipopt.cpp):
 // the fast active-set path against Ipopt, optimality certificates, unreachable targets,
 // reciprocal innervation, free torsion, thread safety and option errors.
 #include "eyesim/engine/innervation.hpp"
@@ -8,7 +8,7 @@
 #include <random>
 #include <thread>
 
-#include "../../engine/src/box_qp.hpp"
+#include "../../../../engine/src/solvers/box_qp.hpp"
 #include "eyesim/engine/statics.hpp"
 #include "test_support.hpp"
 

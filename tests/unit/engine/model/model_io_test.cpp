@@ -1,4 +1,4 @@
-// Model files (engine/src/model_io.cpp): the built-in model, unit conversion, the mirrored left
+// Model files (engine/src/model/model_io.cpp): the built-in model, unit conversion, the mirrored left
 // eye, and an error naming the JSON path for every kind of bad field.
 #include "eyesim/engine/model_io.hpp"
 

@@ -1,4 +1,4 @@
-// OpenSim storage files (engine/src/storage_file.cpp): what we write OpenSim reads back exactly,
+// OpenSim storage files (engine/src/interop/storage_file.cpp): what we write OpenSim reads back exactly,
 // what OpenSim wrote (the UPAT run) we read, and a broken file names its line and its fault.
 #include "eyesim/engine/storage_file.hpp"
 
