@@ -4,6 +4,7 @@ eyesim_embed_files(OUT ${EMBEDDED_PATIENTS_CPP} HEADER embedded_patients.hpp FUN
 
 add_library(eyesim_clinical
   src/patient.cpp
+  src/clinical_words.cpp
   src/patient_eyes.cpp
   src/hess.cpp
   src/hess_reading.cpp

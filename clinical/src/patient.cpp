@@ -1,6 +1,7 @@
 #include "eyesim/clinical/patient.hpp"
 
 #include <fstream>
+#include <array>
 #include <set>
 #include <sstream>
 
@@ -16,10 +17,42 @@ using detail::PathStyle;
 using nlohmann::json;
 using ordered = nlohmann::ordered_json;
 
-const std::set<std::string> kDisorderTypes = {"muscle_palsy", "nerve_palsy", "ino", "duane",
-                                              "restriction", "brown", "pulley_displacement"};
-const std::set<std::string> kSurgeryTypes = {"recession", "advancement", "resection", "plication",
-                                             "tangential_shift", "transposition", "faden"};
+// The file names of each enum, in enum order (patient.hpp).
+constexpr std::array<std::string_view, 7> kDisorderNames = {"muscle_palsy", "nerve_palsy", "ino", "duane",
+                                                            "restriction", "brown", "pulley_displacement"};
+constexpr std::array<std::string_view, 3> kNerveNames = {"III", "IV", "VI"};
+constexpr std::array<std::string_view, 3> kDivisionNames = {"", "superior", "inferior"};
+constexpr std::array<std::string_view, 7> kSurgeryNames = {"recession", "advancement", "resection", "plication",
+                                                           "tangential_shift", "transposition", "faden"};
+constexpr std::array<std::string_view, 3> kTranspositionNames = {"hummelsheim", "jensen", "knapp"};
+
+template <class E, size_t N>
+std::optional<E> from_name(const std::array<std::string_view, N>& names, std::string_view name) {
+  for (size_t i = 0; i < N; ++i)
+    if (names[i] == name) return static_cast<E>(i);
+  return std::nullopt;
+}
+
+// "a, b or c" of the names (skipping the empty one), for error messages.
+template <size_t N>
+std::string name_list(const std::array<std::string_view, N>& names) {
+  std::string out;
+  for (size_t i = 0, k = 0; i < N; ++i) {
+    if (names[i].empty()) continue;
+    out += (k++ == 0 ? "" : ", ") + std::string(names[i]);
+  }
+  return out;
+}
+
+// Reads o[key] as one of `names`; an unknown name is an error at o/key listing the known ones.
+template <class E, size_t N>
+E read_enum(const JsonObject& o, const std::string& key, const std::array<std::string_view, N>& names,
+            const char* what) {
+  const std::string name = o.string(key);
+  const auto e = name.empty() ? std::nullopt : from_name<E>(names, name);
+  if (!e) throw InputError(o.child_path(key), std::string("unknown ") + what + " \"" + name + "\" (" + name_list(names) + ")");
+  return *e;
+}
 
 // Largest recessions that do not limit motility (Harcourt 1988; reference/clinical-conventions.md
 // c4). Beyond them a warning; beyond kMaxRecessionMm an error.
@@ -49,76 +82,81 @@ double severity(const JsonObject& o) { return o.in_range("severity", 0, 1); }
 
 Disorder read_disorder(const JsonObject& o) {
   Disorder d;
-  d.type = o.string("type");
-  if (!kDisorderTypes.count(d.type))
-    throw InputError(o.child_path("type"), "unknown disorder \"" + d.type +
-                                               "\" (muscle_palsy, nerve_palsy, ino, duane, restriction, brown, "
-                                               "pulley_displacement)");
-  if (d.type == "muscle_palsy" || d.type == "restriction") {
-    o.allow_only({"type", "muscle", "severity", "note"});
-    d.muscle = read_muscle(o, "muscle");
-    d.severity = severity(o);
-  } else if (d.type == "nerve_palsy") {
-    o.allow_only({"type", "nerve", "severity", "division", "note"});
-    d.nerve = o.string("nerve");
-    if (d.nerve != "III" && d.nerve != "IV" && d.nerve != "VI")
-      throw InputError(o.child_path("nerve"), "must be III, IV or VI, got \"" + d.nerve + "\"");
-    d.severity = severity(o);
-    if (o.has("division")) {
-      if (d.nerve != "III") throw InputError(o.child_path("division"), "only a III nerve palsy has a division");
-      d.division = o.string("division");
-      if (d.division != "superior" && d.division != "inferior")
-        throw InputError(o.child_path("division"), "must be superior or inferior, got \"" + d.division + "\"");
+  d.type = read_enum<DisorderType>(o, "type", kDisorderNames, "disorder");
+  switch (d.type) {
+    case DisorderType::MusclePalsy:
+    case DisorderType::Restriction:
+      o.allow_only({"type", "muscle", "severity", "note"});
+      d.muscle = read_muscle(o, "muscle");
+      d.severity = severity(o);
+      break;
+    case DisorderType::NervePalsy:
+      o.allow_only({"type", "nerve", "severity", "division", "note"});
+      d.nerve = read_enum<Nerve>(o, "nerve", kNerveNames, "nerve");
+      d.severity = severity(o);
+      if (o.has("division")) {
+        if (d.nerve != Nerve::III) throw InputError(o.child_path("division"), "only a III nerve palsy has a division");
+        d.division = read_enum<NerveDivision>(o, "division", kDivisionNames, "division");
+      }
+      break;
+    case DisorderType::Ino:
+    case DisorderType::Brown:
+      o.allow_only({"type", "severity", "note"});
+      d.severity = severity(o);
+      break;
+    case DisorderType::Duane: {
+      o.allow_only({"type", "duane_type", "severity", "note"});
+      const double t = o.number("duane_type");
+      if (t != 1 && t != 2 && t != 3) throw InputError(o.child_path("duane_type"), "must be 1, 2 or 3");
+      d.duane_type = static_cast<int>(t);
+      d.severity = severity(o);
+      break;
     }
-  } else if (d.type == "ino" || d.type == "brown") {
-    o.allow_only({"type", "severity", "note"});
-    d.severity = severity(o);
-  } else if (d.type == "duane") {
-    o.allow_only({"type", "duane_type", "severity", "note"});
-    const double t = o.number("duane_type");
-    if (t != 1 && t != 2 && t != 3) throw InputError(o.child_path("duane_type"), "must be 1, 2 or 3");
-    d.duane_type = static_cast<int>(t);
-    d.severity = severity(o);
-  } else {  // pulley_displacement
-    o.allow_only({"type", "muscle", "dx_mm", "dy_mm", "dz_mm", "note"});
-    d.muscle = read_muscle(o, "muscle");
-    const char* keys[3] = {"dx_mm", "dy_mm", "dz_mm"};
-    for (int k = 0; k < 3; ++k)
-      d.displacement_mm[k] = o.has(keys[k]) ? o.in_range(keys[k], -kMaxPulleyShiftMm, kMaxPulleyShiftMm) : 0.0;
+    case DisorderType::PulleyDisplacement: {
+      o.allow_only({"type", "muscle", "dx_mm", "dy_mm", "dz_mm", "note"});
+      d.muscle = read_muscle(o, "muscle");
+      const char* keys[3] = {"dx_mm", "dy_mm", "dz_mm"};
+      for (int k = 0; k < 3; ++k)
+        d.displacement_mm[k] = o.has(keys[k]) ? o.in_range(keys[k], -kMaxPulleyShiftMm, kMaxPulleyShiftMm) : 0.0;
+      break;
+    }
   }
   return d;
 }
 
+// The largest amount of a surgery of this type (tangential shifts: of either sign).
+double max_amount_mm(SurgeryType t) {
+  switch (t) {
+    case SurgeryType::Recession: return kMaxRecessionMm;
+    case SurgeryType::Advancement: return kMaxAdvancementMm;
+    case SurgeryType::Faden: return kMaxFadenMm;
+    case SurgeryType::TangentialShift: return kMaxTangentialMm;
+    default: return kMaxResectionMm;
+  }
+}
+
 Surgery read_surgery(const JsonObject& o, std::vector<std::string>* warnings) {
   Surgery s;
-  s.type = o.string("type");
-  if (!kSurgeryTypes.count(s.type))
-    throw InputError(o.child_path("type"), "unknown surgery \"" + s.type +
-                                               "\" (recession, advancement, resection, plication, tangential_shift, "
-                                               "transposition, faden)");
-  if (s.type == "transposition") {
+  s.type = read_enum<SurgeryType>(o, "type", kSurgeryNames, "surgery");
+  if (s.type == SurgeryType::Transposition) {
     o.allow_only({"type", "procedure", "note"});
-    s.procedure = o.string("procedure");
-    if (s.procedure != "hummelsheim" && s.procedure != "jensen" && s.procedure != "knapp")
-      throw InputError(o.child_path("procedure"), "must be hummelsheim, jensen or knapp, got \"" + s.procedure + "\"");
+    s.procedure = read_enum<Transposition>(o, "procedure", kTranspositionNames, "transposition");
     return s;
   }
   o.allow_only({"type", "muscle", "mm", "note"});
   s.muscle = read_muscle(o, "muscle");
   const std::string where = o.child_path("mm");
-  if (s.type == "tangential_shift") {
-    s.mm = o.in_range("mm", -kMaxTangentialMm, kMaxTangentialMm);
+  const double limit = max_amount_mm(s.type);
+  if (s.type == SurgeryType::TangentialShift) {
+    s.mm = o.in_range("mm", -limit, limit);
     return s;
   }
   s.mm = o.non_negative("mm");  // 0 is allowed and changes nothing
-  const double limit = s.type == "recession"     ? kMaxRecessionMm
-                       : s.type == "advancement" ? kMaxAdvancementMm
-                       : s.type == "faden"       ? kMaxFadenMm
-                                                 : kMaxResectionMm;
+  const std::string name(surgery_type_name(s.type));
   if (s.mm > limit)
-    throw InputError(where, "a " + s.type + " of " + JsonObject::fmt(s.mm) + " mm is beyond what is surgically " +
+    throw InputError(where, "a " + name + " of " + JsonObject::fmt(s.mm) + " mm is beyond what is surgically " +
                                 "possible (at most " + JsonObject::fmt(limit) + " mm)");
-  if (warnings && s.type == "recession" && s.mm > harcourt_limit_mm(*s.muscle))
+  if (warnings && s.type == SurgeryType::Recession && s.mm > harcourt_limit_mm(*s.muscle))
     warnings->push_back(where + ": a " + JsonObject::fmt(s.mm) + " mm " + std::string(muscle_name(*s.muscle)) +
                         " recession exceeds Harcourt's limit of " + JsonObject::fmt(harcourt_limit_mm(*s.muscle)) +
                         " mm without restricting motility");
@@ -229,9 +267,9 @@ void check_measured(const json& m, const std::string& path) {
 
 ordered surgery_json(const Surgery& s) {
   ordered j;
-  j["type"] = s.type;
-  if (s.type == "transposition") {
-    j["procedure"] = s.procedure;
+  j["type"] = std::string(surgery_type_name(s.type));
+  if (s.type == SurgeryType::Transposition) {
+    j["procedure"] = std::string(transposition_name(s.procedure));
   } else {
     j["muscle"] = std::string(muscle_name(*s.muscle));
     j["mm"] = s.mm;
@@ -241,12 +279,12 @@ ordered surgery_json(const Surgery& s) {
 
 ordered disorder_json(const Disorder& d) {
   ordered j;
-  j["type"] = d.type;
+  j["type"] = std::string(disorder_type_name(d.type));
   if (d.muscle) j["muscle"] = std::string(muscle_name(*d.muscle));
-  if (d.type == "nerve_palsy") j["nerve"] = d.nerve;
-  if (!d.division.empty()) j["division"] = d.division;
-  if (d.type == "duane") j["duane_type"] = d.duane_type;
-  if (d.type == "pulley_displacement") {
+  if (d.type == DisorderType::NervePalsy) j["nerve"] = std::string(nerve_name(d.nerve));
+  if (d.division != NerveDivision::Whole) j["division"] = std::string(division_name(d.division));
+  if (d.type == DisorderType::Duane) j["duane_type"] = d.duane_type;
+  if (d.type == DisorderType::PulleyDisplacement) {
     j["dx_mm"] = d.displacement_mm.x();
     j["dy_mm"] = d.displacement_mm.y();
     j["dz_mm"] = d.displacement_mm.z();
@@ -417,6 +455,20 @@ std::vector<Surgery> scenario_surgeries(const Patient& p, const std::string& sce
     throw InputError("--scenario", "patient " + p.id + " has no scenario \"" + scenario + "\" (" + known + ")");
   }
   return side == Side::Right ? it->second.surgeries_right : it->second.surgeries_left;
+}
+
+
+std::string_view disorder_type_name(DisorderType t) { return kDisorderNames[static_cast<size_t>(t)]; }
+std::string_view nerve_name(Nerve n) { return kNerveNames[static_cast<size_t>(n)]; }
+std::string_view division_name(NerveDivision d) { return kDivisionNames[static_cast<size_t>(d)]; }
+std::string_view surgery_type_name(SurgeryType t) { return kSurgeryNames[static_cast<size_t>(t)]; }
+std::string_view transposition_name(Transposition t) { return kTranspositionNames[static_cast<size_t>(t)]; }
+std::optional<DisorderType> disorder_type_from_name(std::string_view n) { return from_name<DisorderType>(kDisorderNames, n); }
+std::optional<Nerve> nerve_from_name(std::string_view n) { return from_name<Nerve>(kNerveNames, n); }
+std::optional<NerveDivision> division_from_name(std::string_view n) { return from_name<NerveDivision>(kDivisionNames, n); }
+std::optional<SurgeryType> surgery_type_from_name(std::string_view n) { return from_name<SurgeryType>(kSurgeryNames, n); }
+std::optional<Transposition> transposition_from_name(std::string_view n) {
+  return from_name<Transposition>(kTranspositionNames, n);
 }
 
 }  // namespace eyesim::clinical

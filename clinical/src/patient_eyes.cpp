@@ -75,44 +75,54 @@ void apply_disorder(EyeModel& eye, InnervationMap& map, const Disorder& d) {
     map.gain[m] *= 1 - s;
     eye.muscles[m].activation_cap = std::min(eye.muscles[m].activation_cap, 1 - s);
   };
-  if (d.type == "muscle_palsy") {
-    weaken(*d.muscle);
-  } else if (d.type == "nerve_palsy") {
-    if (d.nerve == "VI") weaken(Muscle::LR);
-    if (d.nerve == "IV") weaken(Muscle::SO);
-    if (d.nerve == "III") {
-      if (d.division != "inferior") weaken(Muscle::SR);  // superior division: SR (and levator)
-      if (d.division != "superior") {
-        weaken(Muscle::MR);
-        weaken(Muscle::IR);
-        weaken(Muscle::IO);
+  const int lr = static_cast<int>(Muscle::LR), mr = static_cast<int>(Muscle::MR);
+  switch (d.type) {
+    case DisorderType::MusclePalsy:
+      weaken(*d.muscle);
+      break;
+    case DisorderType::NervePalsy:
+      switch (d.nerve) {
+        case Nerve::VI: weaken(Muscle::LR); break;
+        case Nerve::IV: weaken(Muscle::SO); break;
+        case Nerve::III:
+          if (d.division != NerveDivision::Inferior) weaken(Muscle::SR);  // superior division: SR (and levator)
+          if (d.division != NerveDivision::Superior) {
+            weaken(Muscle::MR);
+            weaken(Muscle::IR);
+            weaken(Muscle::IO);
+          }
+          break;
       }
-    }
-  } else if (d.type == "ino") {
-    map.phasic_gain[Muscle::MR] *= 1 - s;  // the MLF's adduction command for version is lost
-  } else if (d.type == "duane") {
-    const int lr = static_cast<int>(Muscle::LR), mr = static_cast<int>(Muscle::MR);
-    if (d.duane_type == 1 || d.duane_type == 3) map.routing(lr, lr) *= 1 - s;  // no VI command
-    if (d.duane_type == 2 || d.duane_type == 3) map.routing(lr, mr) += s;      // LR fires with the MR
-  } else if (d.type == "restriction") {
-    eye.muscles[*d.muscle].passive_force_scale *= 1 + 4 * s;  // severity 1: five times as stiff
-  } else if (d.type == "brown") {
-    eye.muscles[Muscle::SO].passive_force_scale *= 1 + 9 * s;  // tendon cannot slide: SO resists stretch
-  } else if (d.type == "pulley_displacement") {
-    eye.muscles[*d.muscle].p_OPul += canonical_to_O(eye.side, mm(d.displacement_mm));
+      break;
+    case DisorderType::Ino:
+      map.phasic_gain[Muscle::MR] *= 1 - s;  // the MLF's adduction command for version is lost
+      break;
+    case DisorderType::Duane:
+      if (d.duane_type == 1 || d.duane_type == 3) map.routing(lr, lr) *= 1 - s;  // no VI command
+      if (d.duane_type == 2 || d.duane_type == 3) map.routing(lr, mr) += s;      // LR fires with the MR
+      break;
+    case DisorderType::Restriction:
+      eye.muscles[*d.muscle].passive_force_scale *= 1 + 4 * s;  // severity 1: five times as stiff
+      break;
+    case DisorderType::Brown:
+      eye.muscles[Muscle::SO].passive_force_scale *= 1 + 9 * s;  // tendon cannot slide: SO resists stretch
+      break;
+    case DisorderType::PulleyDisplacement:
+      eye.muscles[*d.muscle].p_OPul += canonical_to_O(eye.side, mm(d.displacement_mm));
+      break;
   }
 }
 
 EyeModel apply_surgery(const EyeModel& in, const Surgery& s, const std::string& where) {
   EyeModel eye = in;
   auto moved = [&](Muscle m) { check_off_cornea(eye.muscles[m].p_EIns, m, where); };
-  if (s.type == "transposition") {
+  if (s.type == SurgeryType::Transposition) {
     const Vec3 lr = eye.muscles[Muscle::LR].p_EIns, sr = eye.muscles[Muscle::SR].p_EIns;
-    if (s.procedure == "hummelsheim" || s.procedure == "jensen") {
+    if (s.procedure == Transposition::Hummelsheim || s.procedure == Transposition::Jensen) {
       // Temporal halves of SR and IR to the LR: one muscle half-way stands for the two halves.
       for (Muscle m : {Muscle::SR, Muscle::IR}) {
         eye.muscles[m].p_EIns = slerp_towards(eye.muscles[m].p_EIns, lr, 0.5);
-        if (s.procedure == "jensen")  // union sutures also pull the bellies towards the LR
+        if (s.procedure == Transposition::Jensen)  // union sutures also pull the bellies towards the LR
           eye.muscles[m].p_OPul += 0.3 * (eye.muscles[Muscle::LR].p_OPul - eye.muscles[m].p_OPul);
         moved(m);
       }
@@ -129,27 +139,37 @@ EyeModel apply_surgery(const EyeModel& in, const Surgery& s, const std::string& 
   MuscleParameters& p = eye.muscles[m];
   const double b = p.p_EIns.norm();
   const double x = units::mm_to_m(s.mm);
-  if (s.type == "recession" || s.type == "advancement") {
-    p.p_EIns = slide_along_arc(p.p_EIns, p.p_OPul, (s.type == "recession" ? 1 : -1) * x / b);
-    moved(m);
-  } else if (s.type == "resection") {
-    if (x > 0) shorten(p, x + units::mm_to_m(kResectionSurgicalLossMm));
-  } else if (s.type == "plication") {
-    shorten(p, x);
-  } else if (s.type == "tangential_shift") {
-    // + moves the insertion the way an intorsion of the globe would move it, perpendicular to the
-    // muscle's plane (SEE++: + towards intorsion).
-    const Vec3 n = p.p_EIns.cross(p.p_OPul).normalized();
-    const Vec3 w_intorsion = compute_angular_velocity_jacobian(eye.side, FickAngles{}).col(2);
-    const double sign = w_intorsion.cross(p.p_EIns).dot(n) >= 0 ? 1.0 : -1.0;
-    const double phi = x / b;
-    p.p_EIns = b * (std::cos(phi) * p.p_EIns.normalized() + std::sin(phi) * sign * n);
-    moved(m);
-  } else if (s.type == "faden") {
-    // Sutured to the globe x behind the insertion: the muscle acts from there, and the arc from
-    // the suture to the insertion is a fixed part of its length.
-    p.p_EIns = slide_along_arc(p.p_EIns, p.p_OPul, x / b);
-    p.tendon_slack_length -= x;
+  switch (s.type) {
+    case SurgeryType::Recession:
+    case SurgeryType::Advancement:
+      p.p_EIns = slide_along_arc(p.p_EIns, p.p_OPul, (s.type == SurgeryType::Recession ? 1 : -1) * x / b);
+      moved(m);
+      break;
+    case SurgeryType::Resection:
+      shorten(p, x + units::mm_to_m(kResectionSurgicalLossMm));
+      break;
+    case SurgeryType::Plication:
+      shorten(p, x);
+      break;
+    case SurgeryType::TangentialShift: {
+      // + moves the insertion the way an intorsion of the globe would move it, perpendicular to the
+      // muscle's plane (SEE++: + towards intorsion).
+      const Vec3 n = p.p_EIns.cross(p.p_OPul).normalized();
+      const Vec3 w_intorsion = compute_angular_velocity_jacobian(eye.side, FickAngles{}).col(2);
+      const double sign = w_intorsion.cross(p.p_EIns).dot(n) >= 0 ? 1.0 : -1.0;
+      const double phi = x / b;
+      p.p_EIns = b * (std::cos(phi) * p.p_EIns.normalized() + std::sin(phi) * sign * n);
+      moved(m);
+      break;
+    }
+    case SurgeryType::Faden:
+      // Sutured to the globe x behind the insertion: the muscle acts from there, and the arc from
+      // the suture to the insertion is a fixed part of its length.
+      p.p_EIns = slide_along_arc(p.p_EIns, p.p_OPul, x / b);
+      p.tendon_slack_length -= x;
+      break;
+    case SurgeryType::Transposition:
+      break;  // handled above
   }
   return eye;
 }

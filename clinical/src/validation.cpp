@@ -29,13 +29,13 @@ std::vector<ValidationRow> run_clinical_validation() {
   const Patient eso = load_patient("r-esotropia-plan");
   const double pre = primary_hd_pd(eso);
   {
-    const double slope = (pre - primary_hd_pd(with_right_surgery(eso, {"recession", Muscle::MR, 4, ""}))) / 4;
+    const double slope = (pre - primary_hd_pd(with_right_surgery(eso, {SurgeryType::Recession, Muscle::MR, 4, {}}))) / 4;
     rows.push_back(make_row("dose.mr_recession", "MR recession dose-response (0-4 mm, example ET)", "PD/mm", slope, 4,
                             1, "Hunter table ~3 PD/mm; Parks ~5 PD/mm (reference/clinical-conventions.md c4)",
                             "range 3-5 PD/mm between the two clinical rules"));
   }
   {
-    const double slope = (pre - primary_hd_pd(with_right_surgery(eso, {"resection", Muscle::LR, 3, ""}))) / 3;
+    const double slope = (pre - primary_hd_pd(with_right_surgery(eso, {SurgeryType::Resection, Muscle::LR, 3, {}}))) / 3;
     ValidationRow r = make_row("dose.lr_resection", "LR resection dose-response (0-3 mm, example ET)", "PD/mm", slope,
                                2.5, 1, "Parks: observed LR resection ~2.5 PD/mm (reference/clinical-conventions.md c4)",
                                "");
@@ -60,7 +60,7 @@ std::vector<ValidationRow> run_clinical_validation() {
     rows.push_back(r);
   }
   {
-    const double after = primary_hd_pd(with_right_surgery(vi100, {"transposition", std::nullopt, 0, "hummelsheim"}));
+    const double after = primary_hd_pd(with_right_surgery(vi100, {SurgeryType::Transposition, std::nullopt, 0, Transposition::Hummelsheim}));
     ValidationRow r = make_row("surgery.hummelsheim_fraction", "Hummelsheim: fraction of a complete VI palsy ET corrected",
                                "%", 100 * (et - after) / et, 40, 15, "Lee et al. 2018 (FEM): -28 of 70 PD", "");
     if (!r.pass) {

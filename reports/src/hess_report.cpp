@@ -1,5 +1,7 @@
 #include "eyesim/reports/hess_report.hpp"
 
+#include "eyesim/clinical/clinical_words.hpp"
+
 #include <cairo-pdf.h>
 #include <cairo.h>
 
@@ -22,20 +24,6 @@ std::string mm(double x) {
   char b[32];
   std::snprintf(b, sizeof b, "%.1f mm", x);
   return b;
-}
-std::string muscle_words(const std::optional<Muscle>& m) {
-  return m ? std::string(muscle_long_name(*m)) + " (" + std::string(muscle_name(*m)) + ")" : "";
-}
-
-std::string surgery_words(const clinical::Surgery& s) {
-  if (s.type == "transposition") {
-    std::string p = s.procedure;
-    p[0] = static_cast<char>(std::toupper(p[0]));
-    return p + " transposition";
-  }
-  if (s.type == "tangential_shift") return muscle_words(s.muscle) + " tangential shift " + mm(s.mm);
-  if (s.type == "faden") return muscle_words(s.muscle) + " Faden (posterior fixation) " + mm(s.mm) + " behind the insertion";
-  return muscle_words(s.muscle) + " " + s.type + " " + mm(s.mm);
 }
 
 std::string fmt(double x, int decimals) { return signed_fixed(x, decimals); }
@@ -137,19 +125,9 @@ void wrap(cairo_t* cr, double x, double& y, const std::string& text, double size
 
 std::vector<std::string> describe_eye(const clinical::EyeSpec& eye, const std::vector<clinical::Surgery>& planned) {
   std::vector<std::string> out;
-  for (const auto& d : eye.disorders) {
-    std::string w;
-    if (d.type == "muscle_palsy") w = muscle_words(d.muscle) + " palsy, " + pct(d.severity);
-    else if (d.type == "nerve_palsy") w = d.nerve + " nerve palsy" + (d.division.empty() ? "" : " (" + d.division + " division)") + ", " + pct(d.severity);
-    else if (d.type == "ino") w = "internuclear ophthalmoplegia, " + pct(d.severity);
-    else if (d.type == "duane") w = "Duane syndrome type " + std::to_string(d.duane_type) + ", " + pct(d.severity);
-    else if (d.type == "restriction") w = muscle_words(d.muscle) + " restriction (fibrosis), " + pct(d.severity);
-    else if (d.type == "brown") w = "Brown syndrome, " + pct(d.severity);
-    else w = muscle_words(d.muscle) + " pulley displaced (" + fmt(d.displacement_mm.x(), 1) + ", " + fmt(d.displacement_mm.y(), 1) + ", " + fmt(d.displacement_mm.z(), 1) + ") mm";
-    out.push_back(w);
-  }
-  for (const auto& s : eye.surgeries) out.push_back("surgery: " + surgery_words(s));
-  for (const auto& s : planned) out.push_back("planned: " + surgery_words(s));
+  for (const auto& d : eye.disorders) out.push_back(clinical::describe_disorder(d));
+  for (const auto& s : eye.surgeries) out.push_back("surgery: " + clinical::describe_surgery(s));
+  for (const auto& s : planned) out.push_back("planned: " + clinical::describe_surgery(s));
   return out;
 }
 

@@ -1,6 +1,7 @@
 // Hess–Lancaster charts (clinical/src/hess.cpp) show the clinical patterns: a normal patient is
 // orthophoric, each palsy of the OpenEyeSim paper's Fig. 7 gives the deviation the paper (and the
 // clinic) describe, secondary deviation exceeds primary, surgery moves the chart the right way.
+#include "eyesim/clinical/clinical_words.hpp"
 #include "eyesim/clinical/hess.hpp"
 
 #include <gtest/gtest.h>
@@ -184,12 +185,12 @@ TEST(Hess, SurgeryReducesTheEsotropiaMonotonically) {
   };
   const double pre = primary_hd({});
   EXPECT_GT(pre, 5.0);
-  for (const char* type : {"recession", "resection"}) {
-    const Muscle m = std::string(type) == "recession" ? Muscle::MR : Muscle::LR;
+  for (const SurgeryType type : {SurgeryType::Recession, SurgeryType::Resection}) {
+    const Muscle m = type == SurgeryType::Recession ? Muscle::MR : Muscle::LR;
     double prev = pre;
     for (double mm = 0.5; mm <= 3.0 + 1e-9; mm += 0.5) {
-      const double hd = primary_hd({Surgery{type, m, mm, ""}});
-      EXPECT_LT(hd, prev) << type << " " << mm << " mm";
+      const double hd = primary_hd({Surgery{type, m, mm, {}}});
+      EXPECT_LT(hd, prev) << surgery_type_name(type) << " " << mm << " mm";
       prev = hd;
     }
   }
@@ -211,12 +212,12 @@ TEST(Hess, TranspositionAndFaden) {
   const Patient vi = parse_patient_json(
       R"({"schema":"eyesim.patient/1","id":"vi","eyes":{"right":{"disorders":[{"type":"nerve_palsy","nerve":"VI","severity":0.9}]}}})");
   Patient hum = vi;
-  hum.right.surgeries.push_back(Surgery{"transposition", std::nullopt, 0, "hummelsheim"});
+  hum.right.surgeries.push_back(Surgery{SurgeryType::Transposition, std::nullopt, 0, Transposition::Hummelsheim});
   const double before = deg(at(hess_of(vi).left_fixing, 0, 0).hd), after = deg(at(hess_of(hum).left_fixing, 0, 0).hd);
   EXPECT_LT(after, before);
   const Patient eso = load_patient("r-esotropia-plan");
   Patient faden = eso;
-  faden.right.surgeries.push_back(Surgery{"faden", Muscle::MR, 12, ""});
+  faden.right.surgeries.push_back(Surgery{SurgeryType::Faden, Muscle::MR, 12, {}});
   const Charts a = hess_of(eso), b = hess_of(faden);
   const double change_primary = deg(at(a.left_fixing, 0, 0).hd - at(b.left_fixing, 0, 0).hd);
   const double change_adduction = deg(at(a.left_fixing, -15, 0).hd - at(b.left_fixing, -15, 0).hd);
@@ -230,15 +231,15 @@ TEST(Hess, JensenPlicationKnapp) {
   const Patient vi = parse_patient_json(
       R"({"schema":"eyesim.patient/1","id":"vi","eyes":{"right":{"disorders":[{"type":"nerve_palsy","nerve":"VI","severity":0.9}]}}})");
   const double before = deg(at(hess_of(vi).left_fixing, 0, 0).hd);
-  for (const Surgery& s : {Surgery{"transposition", std::nullopt, 0, "jensen"}, Surgery{"plication", Muscle::LR, 2, ""}}) {
+  for (const Surgery& s : {Surgery{SurgeryType::Transposition, std::nullopt, 0, Transposition::Jensen}, Surgery{SurgeryType::Plication, Muscle::LR, 2, {}}}) {
     Patient p = vi;
     p.right.surgeries.push_back(s);
-    EXPECT_LT(deg(at(hess_of(p).left_fixing, 0, 0).hd), before) << s.type << " " << s.procedure;
+    EXPECT_LT(deg(at(hess_of(p).left_fixing, 0, 0).hd), before) << describe_surgery(s);
   }
   const Patient de = parse_patient_json(R"({"schema":"eyesim.patient/1","id":"de","eyes":{"right":{"disorders":[
       {"type":"muscle_palsy","muscle":"SR","severity":0.8},{"type":"muscle_palsy","muscle":"IO","severity":0.8}]}}})");
   Patient knapp = de;
-  knapp.right.surgeries.push_back(Surgery{"transposition", std::nullopt, 0, "knapp"});
+  knapp.right.surgeries.push_back(Surgery{SurgeryType::Transposition, std::nullopt, 0, Transposition::Knapp});
   const double vd_before = deg(at(hess_of(de).left_fixing, 0, 15).vd), vd_after = deg(at(hess_of(knapp).left_fixing, 0, 15).vd);
   EXPECT_LT(vd_before, -1.0);      // the right eye is low in upgaze (left fixing: VD + = right higher)
   EXPECT_GT(vd_after, vd_before);  // Knapp raises it
@@ -249,8 +250,8 @@ TEST(Hess, JensenPlicationKnapp) {
 TEST(Hess, RandomPatientsNeverProduceNaN) {
   std::mt19937 rng(123);
   std::uniform_real_distribution<double> sev(0, 1), mm(0, 6);
-  const char* disorders[] = {"muscle_palsy", "nerve_palsy", "ino", "duane", "restriction", "brown", "pulley_displacement"};
-  const char* surgeries[] = {"recession", "resection", "plication", "tangential_shift"};
+  const SurgeryType surgeries[] = {SurgeryType::Recession, SurgeryType::Resection, SurgeryType::Plication,
+                                   SurgeryType::TangentialShift};
   int flagged = 0, points = 0;
   for (int i = 0; i < 1000; ++i) {
     Patient p;
@@ -259,15 +260,15 @@ TEST(Hess, RandomPatientsNeverProduceNaN) {
       const int nd = static_cast<int>(rng() % 3);
       for (int k = 0; k < nd; ++k) {
         Disorder d;
-        d.type = disorders[rng() % 7];
+        d.type = static_cast<DisorderType>(rng() % 7);  // every disorder type
         d.severity = sev(rng);
         d.muscle = kAllMuscles[rng() % 6];
-        d.nerve = std::vector<std::string>{"III", "IV", "VI"}[rng() % 3];
+        d.nerve = static_cast<Nerve>(rng() % 3);
         d.duane_type = 1 + static_cast<int>(rng() % 3);
         d.displacement_mm = Vec3(2 * sev(rng) - 1, 2 * sev(rng) - 1, 2 * sev(rng) - 1) * 2;
         e->disorders.push_back(d);
       }
-      if (rng() % 3 == 0) e->surgeries.push_back(Surgery{surgeries[rng() % 4], kAllMuscles[rng() % 6], mm(rng), ""});
+      if (rng() % 3 == 0) e->surgeries.push_back(Surgery{surgeries[rng() % 4], kAllMuscles[rng() % 6], mm(rng), {}});
     }
     const auto charts = compute_hess(build_patient_eyes(p, ""), nine_position_targets());
     for (const auto& c : charts)

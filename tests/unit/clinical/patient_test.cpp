@@ -198,18 +198,18 @@ TEST(PatientEyes, DisordersAreParameterEdits) {
 TEST(PatientEyes, SurgeryGeometry) {
   const PatientEyes healthy = build_patient_eyes(load_patient("normal"), "");
   const EyeModel& eye = healthy.right.model;
-  const EyeModel rec = apply_surgery(eye, Surgery{"recession", Muscle::MR, 5, ""}, "test");
+  const EyeModel rec = apply_surgery(eye, Surgery{SurgeryType::Recession, Muscle::MR, 5, {}}, "test");
   const Vec3 a = eye.muscles[Muscle::MR].p_EIns, b = rec.muscles[Muscle::MR].p_EIns;
   EXPECT_NEAR(b.norm(), a.norm(), 1e-15);
   EXPECT_NEAR(std::acos(a.normalized().dot(b.normalized())) * a.norm(), 0.005, 1e-12);
   EXPECT_LT(b.y(), a.y());  // further from the limbus (posterior)
-  const EyeModel res = apply_surgery(eye, Surgery{"resection", Muscle::LR, 3, ""}, "test");
+  const EyeModel res = apply_surgery(eye, Surgery{SurgeryType::Resection, Muscle::LR, 3, {}}, "test");
   EXPECT_NEAR(eye.muscles[Muscle::LR].tendon_slack_length - res.muscles[Muscle::LR].tendon_slack_length,
               0.003 + kResectionSurgicalLossMm * 1e-3, 1e-15);
-  const EyeModel zero = apply_surgery(eye, Surgery{"resection", Muscle::LR, 0, ""}, "test");
+  const EyeModel zero = apply_surgery(eye, Surgery{SurgeryType::Resection, Muscle::LR, 0, {}}, "test");
   EXPECT_EQ(zero.muscles[Muscle::LR].tendon_slack_length, eye.muscles[Muscle::LR].tendon_slack_length);
   // Left eye: the same surgery is its mirror image.
-  const EyeModel recl = apply_surgery(healthy.left.model, Surgery{"recession", Muscle::MR, 5, ""}, "test");
+  const EyeModel recl = apply_surgery(healthy.left.model, Surgery{SurgeryType::Recession, Muscle::MR, 5, {}}, "test");
   EXPECT_LT((recl.muscles[Muscle::MR].p_EIns - mirror_to_left(b)).norm(), 1e-15);
 }
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "eyesim/engine/errors.hpp"
@@ -15,26 +16,47 @@
 
 namespace eyesim::clinical {
 
-/// One disorder. `type` is one of: muscle_palsy, nerve_palsy, ino, duane, restriction, brown,
-/// pulley_displacement. Fields not used by the type are left at their defaults.
+/// What kind of disorder (docs/clinical.md §Disorders); its file name is disorder_type_name().
+enum class DisorderType { MusclePalsy, NervePalsy, Ino, Duane, Restriction, Brown, PulleyDisplacement };
+enum class Nerve { III, IV, VI };
+/// Which part of the III nerve: the whole nerve, or its superior (SR, levator) or inferior
+/// (MR, IR, IO) division.
+enum class NerveDivision { Whole, Superior, Inferior };
+/// What kind of surgical step (docs/clinical.md §Surgery); its file name is surgery_type_name().
+enum class SurgeryType { Recession, Advancement, Resection, Plication, TangentialShift, Transposition, Faden };
+enum class Transposition { Hummelsheim, Jensen, Knapp };
+
+/// The names the patient file uses ("muscle_palsy", "III", "superior", "tangential_shift",
+/// "hummelsheim"; NerveDivision::Whole is ""), and the enum for a name (nullopt if unknown).
+std::string_view disorder_type_name(DisorderType t);
+std::string_view nerve_name(Nerve n);
+std::string_view division_name(NerveDivision d);
+std::string_view surgery_type_name(SurgeryType t);
+std::string_view transposition_name(Transposition t);
+std::optional<DisorderType> disorder_type_from_name(std::string_view name);
+std::optional<Nerve> nerve_from_name(std::string_view name);
+std::optional<NerveDivision> division_from_name(std::string_view name);
+std::optional<SurgeryType> surgery_type_from_name(std::string_view name);
+std::optional<Transposition> transposition_from_name(std::string_view name);
+
+/// One disorder. Fields not used by its type are left at their defaults.
 struct Disorder {
-  std::string type;
+  DisorderType type = DisorderType::MusclePalsy;
   std::optional<Muscle> muscle;    ///< muscle_palsy, restriction, pulley_displacement
-  std::string nerve;               ///< nerve_palsy: "III", "IV" or "VI"
-  std::string division;            ///< nerve_palsy III: "", "superior" or "inferior"
+  Nerve nerve = Nerve::VI;         ///< nerve_palsy
+  NerveDivision division = NerveDivision::Whole;  ///< nerve_palsy III only
   int duane_type = 0;              ///< duane: 1, 2 or 3
   double severity = 0;             ///< fraction of function lost, [0, 1]
   Vec3 displacement_mm = Vec3::Zero();  ///< pulley_displacement, canonical eye frame (x temporal)
   bool operator==(const Disorder&) const = default;
 };
 
-/// One surgical step. `type` is one of: recession, advancement, resection, plication,
-/// tangential_shift, transposition, faden.
+/// One surgical step.
 struct Surgery {
-  std::string type;
+  SurgeryType type = SurgeryType::Recession;
   std::optional<Muscle> muscle;  ///< all but transposition
-  double mm = 0;                 ///< amount in mm (> 0)
-  std::string procedure;         ///< transposition: "hummelsheim", "jensen" or "knapp"
+  double mm = 0;                 ///< amount in mm (>= 0; tangential_shift signed, + towards intorsion)
+  Transposition procedure = Transposition::Hummelsheim;  ///< transposition only
   bool operator==(const Surgery&) const = default;
 };
 
