@@ -21,6 +21,7 @@ add_library(eyesim_engine
   src/plant/muscle_path.cpp
   src/plant/orbital_tissue.cpp
   src/model/eye_model.cpp
+  src/model/finalize.cpp
   src/model/model_io.cpp
   src/interop/storage_file.cpp
   src/interop/osim_import.cpp

@@ -46,6 +46,7 @@ gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 # Clinical layer: patients, edits, Hess.
 add_executable(clinical_tests
   unit/clinical/patient_test.cpp
+  unit/clinical/model_gate_test.cpp
   unit/clinical/osim_export_patient_test.cpp
   validation/hess_validation_test.cpp)
 target_include_directories(clinical_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

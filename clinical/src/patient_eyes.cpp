@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "eyesim/engine/finalize.hpp"
 #include "eyesim/engine/innervation.hpp"
 #include "eyesim/engine/model_io.hpp"
 #include "eyesim/engine/muscle_path.hpp"
@@ -49,6 +50,41 @@ void shorten(MuscleParameters& m, double x) {
     m.optimal_fiber_length = std::max(0.5 * old, old - rest);
     m.max_contraction_velocity *= old / m.optimal_fiber_length;  // same absolute speed
   }
+}
+
+// Primary-position path length of muscle m [m].
+double primary_length(const EyeModel& eye, Muscle m) {
+  PerMuscle<MusclePath> paths;
+  compute_muscle_paths(eye, FickAngles{}, false, paths);
+  return paths[m].length;
+}
+
+// Faden (posterior fixation, Cüppers 1974; the pulley reading of Clark et al. 1999), docs/clinical.md
+// §Faden. The muscle is sutured to the sclera x behind its insertion, in its plane: it acts from the
+// suture S from then on. Where S lies behind the point at which the muscle would leave the globe
+// (its tangent point from the pulley), the muscle's pulley is displaced posteriorly until the
+// muscle leaves the globe at S, so primary position keeps its lever arm (Clark 1999: posterior
+// pulley displacement) and the arm shrinks only as the eye turns into the muscle's field of
+// action, where S rotates behind the tangent. The sutured part is no longer free: the free
+// muscle–tendon unit loses the primary-position path it no longer spans, from the tendon first and
+// then from the fibres, whose optimal length shrinks with the sarcomeres that remain free, so the
+// fibre's primary-position state (and the tonic force) is unchanged.
+void fixate_posteriorly(EyeModel& eye, Muscle m, double x) {
+  MuscleParameters& p = eye.muscles[m];
+  const double R = eye.globe_radius;
+  const double length_before = primary_length(eye, m);
+  const double fibre_before = length_before - p.tendon_slack_length;
+  const Vec3 n = p.p_EIns.cross(p.p_OPul).normalized();  // +rotation about n: insertion -> pulley
+  const Vec3 s_hat = Eigen::AngleAxisd(x / R, n) * p.p_EIns.normalized();
+  p.p_EIns = R * s_hat;  // on the sclera
+  const double a = p.p_OPul.norm();
+  const double alpha = std::acos(R / a);  // angle between the pulley and its tangent points
+  const double angle_to_pulley = std::atan2(s_hat.cross(p.p_OPul).dot(n), s_hat.dot(p.p_OPul));
+  if (angle_to_pulley < alpha) p.p_OPul = Eigen::AngleAxisd(alpha - angle_to_pulley, n) * p.p_OPul;
+  const double length_after = primary_length(eye, m);
+  const double tendon_after = std::max(0.0, p.tendon_slack_length - (length_before - length_after));
+  if (fibre_before > 0) p.optimal_fiber_length *= (length_after - tendon_after) / fibre_before;
+  p.tendon_slack_length = tendon_after;
 }
 
 }  // namespace
@@ -122,8 +158,15 @@ EyeModel apply_surgery(const EyeModel& in, const Surgery& s, const std::string& 
       // Temporal halves of SR and IR to the LR: one muscle half-way stands for the two halves.
       for (Muscle m : {Muscle::SR, Muscle::IR}) {
         eye.muscles[m].p_EIns = slerp_towards(eye.muscles[m].p_EIns, lr, 0.5);
-        if (s.procedure == Transposition::Jensen)  // union sutures also pull the bellies towards the LR
-          eye.muscles[m].p_OPul += 0.3 * (eye.muscles[Muscle::LR].p_OPul - eye.muscles[m].p_OPul);
+        if (s.procedure == Transposition::Jensen) {
+          // Union sutures also pull the bellies 30 % of the way towards the LR, around the globe
+          // (a straight chord between two pulleys passes inside it: the IR pulley ended 11.9 mm
+          // from the centre of a 12 mm globe).
+          Vec3& pul = eye.muscles[m].p_OPul;
+          const Vec3& lr_pul = eye.muscles[Muscle::LR].p_OPul;
+          const double radius = pul.norm() + 0.3 * (lr_pul.norm() - pul.norm());
+          pul = slerp_towards(pul, lr_pul, 0.3).normalized() * radius;
+        }
         moved(m);
       }
     } else {  // knapp: MR and LR moved up to flank the SR insertion
@@ -163,10 +206,7 @@ EyeModel apply_surgery(const EyeModel& in, const Surgery& s, const std::string& 
       break;
     }
     case SurgeryType::Faden:
-      // Sutured to the globe x behind the insertion: the muscle acts from there, and the arc from
-      // the suture to the insertion is a fixed part of its length.
-      p.p_EIns = slide_along_arc(p.p_EIns, p.p_OPul, x / b);
-      p.tendon_slack_length -= x;
+      fixate_posteriorly(eye, m, x);
       break;
     case SurgeryType::Transposition:
       break;  // handled above
@@ -176,23 +216,37 @@ EyeModel apply_surgery(const EyeModel& in, const Surgery& s, const std::string& 
 
 namespace {
 
-void apply_edits(EyeModel& eye, InnervationMap& map, const EyeSpec& spec) {
+// Throws an InputError at `where` if the edit just applied left `eye` breaking an invariant
+// (finalize.hpp): the patient file's field that did it is named, not the model's.
+void check_edit(const EyeModel& eye, const std::string& where) {
+  if (const auto issue = find_model_issue(eye)) throw InputError(where, "leaves an invalid eye: " + issue->describe());
+}
+
+// The free parameter edits of one eye, each field checked on its own so that an error names it.
+void apply_edits(EyeModel& eye, InnervationMap& map, const EyeSpec& spec, const std::string& eye_path) {
   for (const auto& [m, e] : spec.muscles) {
     MuscleParameters& p = eye.muscles[m];
+    const std::string at = eye_path + "/muscles/" + std::string(muscle_name(m)) + "/";
     map.gain[m] *= e.innervation_scale;
     p.active_force_scale *= e.contractile_scale;
     p.passive_force_scale *= e.passive_stiffness_scale;
     p.max_isometric_force *= e.max_force_scale;
+    check_edit(eye, at + "max_force_scale");
     p.p_OOri += canonical_to_O(eye.side, mm(e.origin_shift_mm));
+    check_edit(eye, at + "origin_shift_mm");
     p.p_OPul += canonical_to_O(eye.side, mm(e.pulley_shift_mm));
+    check_edit(eye, at + "pulley_shift_mm");
     const double b = p.p_EIns.norm();
     p.p_EIns = (p.p_EIns + canonical_to_O(eye.side, mm(e.insertion_shift_mm))).normalized() * b;
+    check_edit(eye, at + "insertion_shift_mm");
     if (e.optimal_fiber_length_change_mm != 0) {
       const double old = p.optimal_fiber_length;
-      p.optimal_fiber_length = std::max(0.5 * old, old + units::mm_to_m(e.optimal_fiber_length_change_mm));
-      p.max_contraction_velocity *= old / p.optimal_fiber_length;
+      p.optimal_fiber_length = old + units::mm_to_m(e.optimal_fiber_length_change_mm);
+      p.max_contraction_velocity *= old / p.optimal_fiber_length;  // the same absolute speed
+      check_edit(eye, at + "optimal_fiber_length_change_mm");
     }
-    p.tendon_slack_length = std::max(0.0, p.tendon_slack_length + units::mm_to_m(e.tendon_length_change_mm));
+    p.tendon_slack_length += units::mm_to_m(e.tendon_length_change_mm);
+    check_edit(eye, at + "tendon_length_change_mm");
   }
   if (spec.routing)
     for (int i = 0; i < kNumMuscles; ++i)
@@ -218,16 +272,25 @@ PatientEye build_eye(const OculomotorModel& base, const Patient& p, Side side, c
   const std::string eye_path = std::string("/eyes/") + std::string(side_name(side));
   PatientEye out;
   out.reference = with_globe_radius(base.eye(side), spec.globe_radius_mm);
+  check_edit(out.reference, eye_path + "/globe_radius_mm");
+  finalize_eye_model(out.reference);
   out.model = out.reference;
-  apply_edits(out.model, out.innervation, spec);
-  for (const Disorder& d : spec.disorders) apply_disorder(out.model, out.innervation, d);
+  apply_edits(out.model, out.innervation, spec, eye_path);
+  for (size_t i = 0; i < spec.disorders.size(); ++i) {
+    apply_disorder(out.model, out.innervation, spec.disorders[i]);
+    check_edit(out.model, eye_path + "/disorders/" + std::to_string(i));
+  }
+  auto operate = [&](const Surgery& s, const std::string& where) {
+    out.model = apply_surgery(out.model, s, where);
+    check_edit(out.model, where);
+  };
   for (size_t i = 0; i < spec.surgeries.size(); ++i)
-    out.model = apply_surgery(out.model, spec.surgeries[i], eye_path + "/surgeries/" + std::to_string(i));
+    operate(spec.surgeries[i], eye_path + "/surgeries/" + std::to_string(i));
   const std::vector<Surgery> planned = scenario_surgeries(p, scenario, side);
   for (size_t i = 0; i < planned.size(); ++i)
-    out.model = apply_surgery(out.model, planned[i],
-                              "/scenarios/" + scenario + "/" + std::string(side_name(side)) + "/surgeries/" +
-                                  std::to_string(i));
+    operate(planned[i], "/scenarios/" + scenario + "/" + std::string(side_name(side)) + "/surgeries/" + std::to_string(i));
+  // The gate to the solvers: every invariant holds (checked above, edit by edit), derived data built.
+  finalize_eye_model(out.model);
   // u0: the reference eye's command in primary position under the clinic's innervation law.
   InnervationOptions tonic;
   tonic.objective = InnervationObjective::Tonic;
@@ -249,8 +312,6 @@ PatientEyes build_patient_eyes(const Patient& p, const std::string& scenario) {
   eyes.scenario = scenario.empty() ? "pre-op" : scenario;
   eyes.right = build_eye(eyes.base, p, Side::Right, scenario);
   eyes.left = build_eye(eyes.base, p, Side::Left, scenario);
-  // Edits moved insertions and pulleys: refresh the derived path constants (for speed only).
-  for (PatientEye* e : {&eyes.right, &eyes.left}) update_path_constants(e->model);
   return eyes;
 }
 

@@ -1,6 +1,6 @@
 #include "eyesim/engine/eye_model.hpp"
 
-#include "eyesim/engine/muscle_path.hpp"
+#include "eyesim/engine/finalize.hpp"
 
 namespace eyesim {
 
@@ -25,7 +25,7 @@ EyeModel mirror_eye_model(const EyeModel& right) {
     p.p_OPul = mirror_to_left(p.p_OPul);
     p.p_EIns = mirror_to_left(p.p_EIns);
   }
-  update_path_constants(left);
+  finalize_eye_model(left);  // a mirror keeps every invariant; this rebuilds the derived data
   return left;
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "embedded_models.hpp"
+#include "eyesim/engine/finalize.hpp"
 #include "eyesim/engine/units.hpp"
 #include "eyesim/engine/muscle_path.hpp"
 #include "eyesim/engine/osim_import.hpp"
@@ -75,20 +76,31 @@ void read_curves(const JsonObject& o, MuscleParameters& m) {
   if (o.has("fiber_damping")) m.fiber_damping = o.positive("fiber_damping");
 }
 
-void build_curves_or_throw(MuscleParameters& m, const std::string& where) {
-  try {
-    build_muscle_curves(m);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(where, e.what());
+// The model file's field for a broken invariant (finalize.hpp), so that the error names it.
+std::string model_file_path(const ModelIssue& issue, const PerMuscle<bool>& own_curves, bool per_muscle_vmax) {
+  if (!issue.muscle) {
+    switch (issue.field) {
+      case ModelField::GlobeRadius: return "globe.radius_mm";
+      case ModelField::GlobeMass: return "globe.mass_g";
+      case ModelField::Tissue: return "orbital_tissue";
+      default: return "activation_dynamics";
+    }
   }
-}
-
-// Closest distance from the globe centre (origin) to the segment a-b.
-double segment_clearance(const Vec3& a, const Vec3& b) {
-  const Vec3 d = b - a;
-  const double len2 = d.squaredNorm();
-  const double s = len2 > 0 ? std::clamp(-a.dot(d) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * d).norm();
+  const std::string m = "muscles." + std::string(muscle_name(*issue.muscle)) + ".";
+  switch (issue.field) {
+    case ModelField::Origin: return m + "origin_mm";
+    case ModelField::Pulley: return m + "pulley_mm";
+    case ModelField::Insertion: return m + "insertion_mm";
+    case ModelField::OptimalFiberLength: return m + "optimal_fiber_length_mm";
+    case ModelField::TendonSlackLength: return m + "tendon_slack_length_mm";
+    case ModelField::MaxIsometricForce: return m + "max_isometric_force_g";
+    case ModelField::MaxContractionVelocity:
+      return per_muscle_vmax ? m + "max_contraction_velocity_lopt_per_s" : "max_contraction_velocity_lopt_per_s";
+    case ModelField::ActivationCap: return m + "activation_cap";
+    case ModelField::BurstReserve: return "burst_force_reserve";
+    case ModelField::Curves: return own_curves[*issue.muscle] ? m + "curves" : "curves";
+    default: return m.substr(0, m.size() - 1);
+  }
 }
 
 std::string fmt_mm(double m) { return JsonObject::fmt(units::m_to_mm(m)) + " mm"; }
@@ -180,6 +192,7 @@ OculomotorModel parse_model_json(std::string_view text, const std::string& sourc
   }
 
   const JsonObject muscles = top.object("muscles");
+  PerMuscle<bool> own_curves{}, per_muscle_vmax{};
   muscles.allow_only({"LR", "MR", "SR", "IR", "SO", "IO"});
   for (Muscle mu : kAllMuscles) {
     const std::string name(muscle_name(mu));
@@ -204,20 +217,13 @@ OculomotorModel parse_model_json(std::string_view text, const std::string& sourc
         throw InputError(o.child_path("activation_cap"), "must be in (0, 1]");
     }
     if (o.has("curves")) read_curves(o.object("curves"), m);
-    build_curves_or_throw(m, o.has("curves") ? o.child_path("curves") : "curves");
+    own_curves[mu] = o.has("curves");
+    per_muscle_vmax[mu] = o.has("max_contraction_velocity_lopt_per_s");
 
-    // Geometry the path model can represent (docs/model.md §Muscle path).
-    if (!(m.p_OPul.norm() > R))
-      throw InputError(o.child_path("pulley_mm"), "lies inside the globe (" + fmt_mm(m.p_OPul.norm()) +
-                                                      " from its centre, radius " + fmt_mm(R) + ")");
-    if (segment_clearance(m.p_OOri, m.p_OPul) <= R)
-      throw InputError(o.child_path("pulley_mm"),
-                       "the straight origin-pulley segment passes through the globe");
+    // A loader adjustment, not an invariant: insertions a rounding's width inside the globe are
+    // projected onto it (finalize_eye_model then refuses any that are still inside).
     const double b = m.p_EIns.norm();
-    if (b < R - kInsertionProjectionTolerance)
-      throw InputError(o.child_path("insertion_mm"), "lies inside the globe (" + fmt_mm(b) +
-                                                         " from its centre, radius " + fmt_mm(R) + ")");
-    if (b < R) {
+    if (b < R && b >= R - kInsertionProjectionTolerance) {
       m.p_EIns *= R / b;
       model.notes.push_back(name + " insertion was " + fmt_mm(R - b) +
                             " inside the globe (rounding in the table); projected onto the surface");
@@ -231,6 +237,11 @@ OculomotorModel parse_model_json(std::string_view text, const std::string& sourc
     if (o.has("note")) model.notes.push_back(name + ": " + o.string("note"));
     eye.muscles[mu] = m;
   }
+  // Every invariant (finalize.hpp) before the primary-position paths below rely on them.
+  auto at_file_path = [&](const ModelIssue& i) {
+    return InputError(model_file_path(i, own_curves, i.muscle && per_muscle_vmax[*i.muscle]), i.problem);
+  };
+  if (const auto issue = find_model_issue(eye)) throw at_file_path(*issue);
   if (primary_norm_length) {
     // Place every muscle's curves so that its primary-position fibre length reads as the given
     // value (docs/model.md §Operating point): δ = (L_primary − l_ts)/l_opt − value.
@@ -242,7 +253,11 @@ OculomotorModel parse_model_json(std::string_view text, const std::string& sourc
           (paths[mu].length - m.tendon_slack_length) / m.optimal_fiber_length - *primary_norm_length;
     }
   }
-  update_path_constants(eye);
+  try {
+    finalize_eye_model(eye);
+  } catch (const ModelInvariantError& e) {
+    throw at_file_path(e.issue());
+  }
   for (Muscle mu : kAllMuscles)
     if (!eye.muscles[mu].rigid_tendon) {
       model.notes.push_back("elastic tendons (" + std::string(muscle_name(mu)) +

@@ -29,7 +29,7 @@ struct MuscleParameters {
   double optimal_fiber_length = 0;      ///< l_opt [m]
   double tendon_slack_length = 0;       ///< l_ts [m]
   double max_contraction_velocity = 0;  ///< v_max [l_opt/s]
-  double activation_cap = 1.0;          ///< upper bound of the activation, in (0, 1]
+  double activation_cap = 1.0;          ///< upper bound of the activation, in [0, 1] (0: a complete palsy)
   /// The muscle's tetanic force in units of F_max (>= 1). F_max and the activation scale are the
   /// seed's, i.e. the largest force of *fixation* (the seed's F_max comes from Collins' in-vivo
   /// fixation data); a saccadic burst drives the muscle beyond it, up to
