@@ -6,4 +6,4 @@ target_link_libraries(bench_innervation PRIVATE eyesim_engine benchmark::benchma
 add_executable(bench_clinical bench_clinical.cpp)
 target_link_libraries(bench_clinical PRIVATE eyesim_reports eyesim_clinical benchmark::benchmark)
 add_executable(bench_dynamics bench_dynamics.cpp)
-target_link_libraries(bench_dynamics PRIVATE eyesim_engine benchmark::benchmark)
+target_link_libraries(bench_dynamics PRIVATE eyesim_validation benchmark::benchmark)

@@ -11,5 +11,5 @@ add_executable(eyesim
   cmd_simulate.cpp
   cmd_report.cpp
   cmd_export.cpp)
-target_link_libraries(eyesim PRIVATE eyesim_reports eyesim_clinical eyesim_engine nlohmann_json::nlohmann_json)
+target_link_libraries(eyesim PRIVATE eyesim_reports eyesim_clinical eyesim_validation eyesim_interop eyesim_engine nlohmann_json::nlohmann_json)
 target_compile_options(eyesim PRIVATE ${EYESIM_WARNINGS})

@@ -5,7 +5,7 @@
 #include <set>
 
 #include "eyesim/engine/errors.hpp"
-#include "eyesim/engine/model_io.hpp"
+#include "eyesim/engine/load_model.hpp"
 #include "eyesim/engine/units.hpp"
 
 namespace eyesim::cli {

@@ -12,5 +12,5 @@ add_library(eyesim_clinical
 target_include_directories(eyesim_clinical
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(eyesim_clinical PUBLIC eyesim_engine PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(eyesim_clinical PUBLIC eyesim_interop eyesim_validation PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(eyesim_clinical PRIVATE ${EYESIM_WARNINGS})

@@ -11,6 +11,11 @@ eyesim_embed_files(OUT ${EMBEDDED_REFERENCE_CPP} HEADER validation/embedded_refe
 
 configure_file(src/model/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 
+# Three libraries, dependencies pointing one way (docs/interop.md, docs/validation.md):
+#   eyesim_engine      the physics core: model, plant, solvers, dynamics (reads eyesim JSON models)
+#   eyesim_interop     OpenSim interop: .osim import/export, .sto storage files and excitations,
+#                      load_model() (which also reads .osim); the only user of pugixml
+#   eyesim_validation  the validation rows and the OpenSim cross-check (UPAT reference compiled in)
 add_library(eyesim_engine
   src/model/errors.cpp
   src/model/atomic_file.cpp
@@ -22,35 +27,48 @@ add_library(eyesim_engine
   src/plant/orbital_tissue.cpp
   src/model/eye_model.cpp
   src/model/model_io.cpp
-  src/interop/storage_file.cpp
-  src/interop/osim_import.cpp
-  src/interop/osim_export.cpp
   src/solvers/statics.cpp
   src/plant/metabolics.cpp
   src/solvers/box_qp.cpp
   src/solvers/innervation.cpp
   src/solvers/innervation_ipopt.cpp
-  src/validation/validation.cpp
   src/plant/plant_torque.cpp
   src/dynamics/dynamics.cpp
   src/dynamics/excitation.cpp
-  src/interop/storage_excitation.cpp
-  src/validation/opensim_replay.cpp
   src/dynamics/main_sequence.cpp
   src/dynamics/simbody_plant.cpp
   src/dynamics/rosenbrock_plant.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
-  ${EMBEDDED_MODELS_CPP}
-  ${EMBEDDED_REFERENCE_CPP})
+  ${EMBEDDED_MODELS_CPP})
 target_include_directories(eyesim_engine
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(eyesim_engine
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT SimTKsimbody pugixml::pugixml)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT SimTKsimbody)
 # Debian's Simbody 3.7 was compiled without NDEBUG and its State layout depends on it: every source
 # that includes a Simbody header is compiled without NDEBUG in every build type (debian-deps.md §0).
 # Its headers are also not C++20-clean (GCC 12: ambiguous rewritten operator==), so the one Simbody
 # source is compiled as C++17 behind a plain bridge header (src/dynamics/simbody_plant.hpp).
 set_source_files_properties(src/dynamics/simbody_plant.cpp PROPERTIES COMPILE_OPTIONS "-std=gnu++17;-UNDEBUG;-Wno-conversion;-Wno-shadow;-Wno-pedantic")
 target_compile_options(eyesim_engine PRIVATE ${EYESIM_WARNINGS})
+
+add_library(eyesim_interop
+  src/interop/osim_xml.cpp
+  src/interop/osim_expression.cpp
+  src/interop/osim_import.cpp
+  src/interop/osim_export.cpp
+  src/interop/storage_file.cpp
+  src/interop/storage_excitation.cpp
+  src/interop/load_model.cpp)
+target_include_directories(eyesim_interop PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(eyesim_interop PUBLIC eyesim_engine PRIVATE pugixml::pugixml)
+target_compile_options(eyesim_interop PRIVATE ${EYESIM_WARNINGS})
+
+add_library(eyesim_validation
+  src/validation/validation.cpp
+  src/validation/opensim_replay.cpp
+  ${EMBEDDED_REFERENCE_CPP})
+target_include_directories(eyesim_validation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(eyesim_validation PUBLIC eyesim_interop)
+target_compile_options(eyesim_validation PRIVATE ${EYESIM_WARNINGS})

@@ -21,7 +21,8 @@ add_executable(engine_unit_tests
   unit/engine/interop/storage_excitation_test.cpp)
 target_include_directories(engine_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(engine_unit_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(engine_unit_tests PRIVATE eyesim_engine nlohmann_json::nlohmann_json pugixml::pugixml GTest::gtest_main)
+# The osim_export test reads the written XML with pugixml itself; the libraries keep it inside eyesim_interop.
+target_link_libraries(engine_unit_tests PRIVATE eyesim_interop nlohmann_json::nlohmann_json pugixml::pugixml GTest::gtest_main)
 gtest_discover_tests(engine_unit_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 # Validation against published data.
@@ -33,7 +34,7 @@ add_executable(validation_tests
   validation/opensim_crosscheck_test.cpp)
 target_include_directories(validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(validation_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(validation_tests PRIVATE eyesim_engine GTest::gtest_main)
+target_link_libraries(validation_tests PRIVATE eyesim_validation GTest::gtest_main)
 gtest_discover_tests(validation_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 # The `eyesim` executable as a user runs it: exit codes, messages, JSON.

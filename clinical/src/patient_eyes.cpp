@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "eyesim/engine/innervation.hpp"
-#include "eyesim/engine/model_io.hpp"
+#include "eyesim/engine/load_model.hpp"
 #include "eyesim/engine/muscle_path.hpp"
 #include "eyesim/engine/units.hpp"
 

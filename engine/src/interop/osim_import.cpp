@@ -1,7 +1,5 @@
 #include "eyesim/engine/osim_import.hpp"
 
-#include <pugixml.hpp>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -16,6 +14,8 @@
 
 #include "eyesim/engine/muscle_path.hpp"
 #include "eyesim/engine/units.hpp"
+#include "osim_expression.hpp"
+#include "osim_xml.hpp"
 
 namespace eyesim {
 
@@ -24,7 +24,7 @@ Vec3 eyesim_to_osim_axes(const Vec3& v_H) { return {v_H.y(), v_H.z(), v_H.x()}; 
 
 namespace {
 
-using Node = pugi::xml_node;
+using namespace osim;  // the XML toolkit and the expression parser (osim_xml.hpp, osim_expression.hpp)
 
 // Insertions this close inside the wrap sphere are rounding and are moved onto it, as in the JSON
 // loader (model_io.cpp).
@@ -32,106 +32,6 @@ constexpr double kInsertionProjectionTolerance = 0.05e-3;  // m
 // Axis directions, zero offsets and equal coefficients are compared to this relative precision:
 // the files print 17 significant digits, so anything larger is a real difference.
 constexpr double kExactTolerance = 1e-9;
-
-// ---- XML helpers ---------------------------------------------------------------------------
-
-// "OpenSimDocument/Model/ForceSet/objects/Thelen2003Muscle[name=r_LR]".
-std::string path_of(Node n) {
-  std::vector<std::string> parts;
-  for (; n && n.type() == pugi::node_element; n = n.parent()) {
-    std::string p = n.name();
-    if (const auto a = n.attribute("name"); a && p != "Model") p += std::string("[name=") + a.value() + "]";
-    parts.push_back(std::move(p));
-  }
-  std::string out;
-  for (auto it = parts.rbegin(); it != parts.rend(); ++it) out += (out.empty() ? "" : "/") + *it;
-  return out;
-}
-
-[[noreturn]] void fail(Node n, const std::string& reason) { throw InputError(path_of(n), reason); }
-
-std::string trimmed(const char* s) {
-  std::string t(s);
-  const auto b = t.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  return t.substr(b, t.find_last_not_of(" \t\r\n") - b + 1);
-}
-
-std::string text_of(Node n) { return trimmed(n.child_value()); }
-
-std::vector<double> numbers_of(Node n) {
-  std::vector<double> out;
-  std::istringstream in(text_of(n));
-  std::string tok;
-  while (in >> tok) {
-    char* end = nullptr;
-    const double x = std::strtod(tok.c_str(), &end);
-    if (end == tok.c_str() || *end != '\0' || !std::isfinite(x)) fail(n, "\"" + tok + "\" is not a finite number");
-    out.push_back(x);
-  }
-  return out;
-}
-
-double number_of(Node n) {
-  const auto v = numbers_of(n);
-  if (v.size() != 1) fail(n, "expected one number, got \"" + text_of(n) + "\"");
-  return v[0];
-}
-
-Vec3 vec3_of(Node n) {
-  const auto v = numbers_of(n);
-  if (v.size() != 3) fail(n, "expected three numbers, got \"" + text_of(n) + "\"");
-  return {v[0], v[1], v[2]};
-}
-
-bool bool_of(Node n) {
-  const std::string t = text_of(n);
-  if (t == "true") return true;
-  if (t == "false") return false;
-  fail(n, "expected true or false, got \"" + t + "\"");
-}
-
-// A property that OpenSim fills with `fallback` when the element is absent; an empty element is
-// an error for these (only the curves' optional properties may be empty, see optional_number).
-double number_or(Node parent, const char* tag, double fallback) {
-  const Node n = parent.child(tag);
-  if (!n) return fallback;
-  if (text_of(n).empty()) fail(n, "empty value (OpenSim requires one here)");
-  return number_of(n);
-}
-bool bool_or(Node parent, const char* tag, bool fallback) {
-  const Node n = parent.child(tag);
-  return n ? bool_of(n) : fallback;
-}
-// An optional property: nullopt when absent or empty (OpenSim's "unset").
-std::optional<double> optional_number(Node parent, const char* tag) {
-  const Node n = parent.child(tag);
-  if (!n || text_of(n).empty()) return std::nullopt;
-  return number_of(n);
-}
-
-bool is_visual(std::string_view tag) {
-  static const std::set<std::string_view> kVisual = {"FrameGeometry", "attached_geometry", "Appearance",
-                                                     "VisibleObject", "Mesh", "geometry", "default_color",
-                                                     "display_preference", "SurfaceProperties"};
-  return kVisual.count(tag) > 0;
-}
-
-// Every child element must be known (physical, read below) or visual (ignored): nothing is dropped
-// without a word.
-void allow_only(Node n, std::initializer_list<std::string_view> known) {
-  for (Node c : n.children()) {
-    if (c.type() != pugi::node_element || is_visual(c.name())) continue;
-    if (std::find(known.begin(), known.end(), std::string_view(c.name())) == known.end())
-      fail(c, "unsupported element (eyesim cannot represent it; docs/interop.md lists what is read)");
-  }
-}
-
-// The last component of a socket path ("../../../ground" -> "ground").
-std::string last_component(const std::string& path) {
-  const auto s = path.find_last_of('/');
-  return s == std::string::npos ? path : path.substr(s + 1);
-}
 
 bool is_zero(const Vec3& v) { return v.norm() <= kExactTolerance; }
 
@@ -164,110 +64,6 @@ Linear read_function(Node holder, const char* wrapper) {
   if (kind == "Constant") return {0, number_or(f, "value", 0), true};
   fail(f, "unsupported function type (only LinearFunction and Constant are)");
 }
-
-// ---- Polynomial expressions of ExpressionBasedCoordinateForce --------------------------------
-
-// Polynomial in q and qdot: (power of q, power of qdot) -> coefficient.
-using Poly = std::map<std::pair<int, int>, double>;
-
-Poly poly_mul(const Poly& a, const Poly& b) {
-  Poly r;
-  for (const auto& [ka, ca] : a)
-    for (const auto& [kb, cb] : b) r[{ka.first + kb.first, ka.second + kb.second}] += ca * cb;
-  return r;
-}
-Poly poly_add(Poly a, const Poly& b, double sign) {
-  for (const auto& [k, c] : b) a[k] += sign * c;
-  return a;
-}
-
-// Recursive descent over + - * ^ ( ) numbers, q and qdot (the subset eye models use; OpenSim's
-// Lepton parser accepts more, and anything more is refused with the position).
-class PolyParser {
- public:
-  PolyParser(std::string text, Node where) : s_(std::move(text)), where_(where) {}
-  Poly parse() {
-    Poly p = expr();
-    skip();
-    if (i_ != s_.size()) error("unexpected \"" + s_.substr(i_) + "\"");
-    return p;
-  }
-
- private:
-  void skip() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  bool eat(char c) {
-    skip();
-    if (i_ < s_.size() && s_[i_] == c) {
-      ++i_;
-      return true;
-    }
-    return false;
-  }
-  [[noreturn]] void error(const std::string& what) {
-    fail(where_, "expression \"" + s_ + "\": " + what +
-                     " (eyesim reads polynomials in q and qdot: numbers, q, qdot, + - * ^ and parentheses)");
-  }
-  Poly expr() {
-    Poly p = term();
-    for (;;) {
-      if (eat('+')) p = poly_add(p, term(), 1);
-      else if (eat('-')) p = poly_add(p, term(), -1);
-      else return p;
-    }
-  }
-  Poly term() {
-    Poly p = power();
-    while (eat('*')) p = poly_mul(p, power());
-    skip();
-    if (i_ < s_.size() && s_[i_] == '/') error("division is not supported");
-    return p;
-  }
-  Poly power() {
-    Poly base = unary();
-    if (!eat('^')) return base;
-    skip();
-    size_t j = i_;
-    while (j < s_.size() && std::isdigit(static_cast<unsigned char>(s_[j]))) ++j;
-    if (j == i_) error("exponent must be a non-negative integer");
-    const int n = std::stoi(s_.substr(i_, j - i_));
-    i_ = j;
-    Poly r{{{0, 0}, 1.0}};
-    for (int k = 0; k < n; ++k) r = poly_mul(r, base);
-    return r;
-  }
-  Poly unary() {
-    if (eat('-')) return poly_mul(Poly{{{0, 0}, -1.0}}, unary());
-    if (eat('+')) return unary();
-    return primary();
-  }
-  Poly primary() {
-    skip();
-    if (eat('(')) {
-      Poly p = expr();
-      if (!eat(')')) error("missing \")\"");
-      return p;
-    }
-    if (s_.compare(i_, 4, "qdot") == 0) {
-      i_ += 4;
-      return {{{0, 1}, 1.0}};
-    }
-    if (i_ < s_.size() && s_[i_] == 'q' && (i_ + 1 == s_.size() || !std::isalnum(static_cast<unsigned char>(s_[i_ + 1])))) {
-      ++i_;
-      return {{{1, 0}, 1.0}};
-    }
-    const char* begin = s_.c_str() + i_;
-    char* end = nullptr;
-    const double x = std::strtod(begin, &end);
-    if (end == begin) error("unexpected \"" + s_.substr(i_) + "\"");
-    i_ += static_cast<size_t>(end - begin);
-    return {{{0, 0}, x}};
-  }
-  std::string s_;
-  Node where_;
-  size_t i_ = 0;
-};
 
 // ---- Model pieces ----------------------------------------------------------------------------
 
@@ -695,7 +491,7 @@ void add_tissue_force(Node f, std::map<std::string, TissueCoefficients>& tissue)
     return;
   }
   allow_only(f, {"appliesForce", "isDisabled", "coordinate", "expression"});
-  const Poly p = PolyParser(text_of(f.child("expression")), f.child("expression")).parse();
+  const Poly p = parse_polynomial(text_of(f.child("expression")), f.child("expression"));
   for (const auto& [k, c] : p) {
     if (c == 0) continue;
     if (k == std::pair{1, 0}) t.linear -= c;

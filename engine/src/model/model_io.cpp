@@ -10,7 +10,6 @@
 #include "embedded_models.hpp"
 #include "eyesim/engine/units.hpp"
 #include "eyesim/engine/muscle_path.hpp"
-#include "eyesim/engine/osim_import.hpp"
 #include "eyesim/engine/detail/json_reader.hpp"
 
 namespace eyesim {
@@ -278,15 +277,6 @@ OculomotorModel load_builtin_model(const std::string& name) {
   for (const auto& n : builtin_model_names()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("--model", "unknown model \"" + name + "\" (built-in models: " + known +
                                   "; or give a path to a .json or .osim model file)");
-}
-
-OculomotorModel load_model(const std::string& name_or_path) {
-  if (name_or_path.empty()) return load_builtin_model(default_model_name());
-  const bool is_osim = name_or_path.size() > 5 && name_or_path.ends_with(".osim");
-  if (is_osim) return load_osim_model(name_or_path);
-  const bool is_path = name_or_path.find('/') != std::string::npos ||
-                       (name_or_path.size() > 5 && name_or_path.ends_with(".json"));
-  return is_path ? load_model_file(name_or_path) : load_builtin_model(name_or_path);
 }
 
 }  // namespace eyesim

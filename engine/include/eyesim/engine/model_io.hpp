@@ -29,10 +29,6 @@ OculomotorModel load_builtin_model(const std::string& name);
 /// The name of the default model ("openeyesim-2016").
 const char* default_model_name();
 
-/// `name_or_path` is a built-in model name, or a path to a model file (anything containing '/'
-/// or ending in ".json" or ".osim"). A path ending in ".osim" is an OpenSim model, read by
-/// load_osim_model() (osim_import.hpp, docs/interop.md); any other path is eyesim JSON.
-/// Empty means the default model.
-OculomotorModel load_model(const std::string& name_or_path);
+// load_model(name_or_path), which also reads .osim files, is in load_model.hpp (eyesim_interop).
 
 }  // namespace eyesim

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "eyesim/engine/load_model.hpp"
 #include "eyesim/engine/muscle.hpp"
 #include "eyesim/engine/muscle_path.hpp"
 #include "test_support.hpp"
