@@ -20,10 +20,14 @@ constexpr const char* kHelp = R"(Usage: eyesim validate [--model NAME|FILE] [--j
 Runs every validation check that exists and prints one row per check: the quantity, our
 value, the reference value with its source, the tolerance and pass/fail. The OpenSim
 cross-check (the UPAT v4 model replaying OpenSim 4.0's run) is always included.
+Calibration rows (the reference a parameter was tuned to) are listed apart from the
+validation rows; both fail when out of tolerance. A row out of tolerance is LIMIT only if
+it is in the reviewed table of known limitations (docs/validation.md) and misses in the
+listed direction; its note says by how much.
 --main-sequence-plot FILE simulates 5, 10, 15, 20 and 30 deg saccades and draws their peak
 velocity and duration against amplitude over the human normative band; the extension picks SVG, PNG or PDF.
 --opensim-plot FILE draws the UPAT replay's three right-eye coordinates against OpenSim's.
-Exit codes: 0 all pass, 1 at least one fails, 2 bad input.
+Exit codes: 0 no row failed, 1 at least one failed (their ids are listed), 2 bad input.
 )";
 
 }  // namespace
@@ -76,30 +80,53 @@ int run_validate(const Argv& argv) {
     write_file_atomically(*opensim_plot, reports::render_comparison_plot(r.time, panels, "eyesim", "OpenSim 4.0", style,
                                                                          *opensim_format));
   }
-  int failures = 0;
-  nlohmann::json j = nlohmann::json::array();
+  int failures = 0, limits = 0, info = 0;
   for (const ValidationRow& r : rows) {
-    failures += (r.pass || r.informational || r.limitation) ? 0 : 1;
-    j.push_back({{"id", r.id}, {"quantity", r.quantity}, {"unit", r.unit}, {"ours", r.ours},
-                 {"reference", r.reference}, {"tolerance", r.tolerance}, {"source", r.source},
-                 {"pass", r.pass}, {"informational", r.informational}, {"limitation", r.limitation}, {"note", r.note}});
+    failures += is_failure(r) ? 1 : 0;
+    limits += r.limitation ? 1 : 0;
+    info += r.informational ? 1 : 0;
   }
+  // Validation rows first, then the calibration rows (tuned to their own reference: regression
+  // checks), each group in its own list.
+  const RowKind kinds[2] = {RowKind::Validation, RowKind::Calibration};
   if (args.flag("--json")) {
-    std::printf("%s\n", nlohmann::json{{"model", model.name}, {"rows", j}, {"failures", failures}}.dump(2).c_str());
+    nlohmann::json groups[2] = {nlohmann::json::array(), nlohmann::json::array()};
+    for (const ValidationRow& r : rows)
+      groups[r.kind == RowKind::Calibration ? 1 : 0].push_back(
+          {{"id", r.id}, {"kind", row_kind_name(r.kind)}, {"quantity", r.quantity}, {"unit", r.unit},
+           {"ours", r.ours}, {"reference", r.reference}, {"tolerance", r.tolerance},
+           {"lower_bound", r.lower_bound}, {"source", r.source}, {"status", row_status(r)}, {"pass", r.pass},
+           {"informational", r.informational}, {"limitation", r.limitation}, {"note", r.note}, {"miss", r.miss},
+           {"limitation_reason", r.limitation_reason}});
+    std::printf("%s\n", nlohmann::json{{"model", model.name}, {"rows", groups[0]}, {"calibration_rows", groups[1]},
+                                        {"failures", failures}, {"limitations", limits}, {"informational", info}}
+                             .dump(2)
+                             .c_str());
   } else {
-    std::printf("validation of model %s\n\n", model.name.c_str());
-    std::printf("%-44s %12s %12s %10s  %-4s  %s\n", "quantity", "ours", "reference", "tolerance", "", "source");
-    for (const ValidationRow& r : rows) {
-      std::printf("%-44s %12.4g %12.4g %10.3g  %-4s  %s\n", (r.quantity + " [" + r.unit + "]").c_str(), r.ours,
-                  r.reference, r.tolerance, r.informational ? "info" : r.limitation ? "LIMIT" : (r.pass ? "pass" : "FAIL"), r.source.c_str());
-      if (r.informational || r.limitation) std::printf("%44s   %s: %s\n", "", r.informational ? "info" : "known limitation", r.note.c_str());
+    std::printf("validation of model %s\n", model.name.c_str());
+    for (const RowKind kind : kinds) {
+      std::printf("\n%s\n", kind == RowKind::Validation
+                                ? "Validation rows (independent references):"
+                                : "Calibration rows (a parameter was tuned to the reference; regression checks):");
+      std::printf("%-44s %12s %12s %10s  %-5s  %s\n", "quantity", "ours", "reference", "tolerance", "", "source");
+      for (const ValidationRow& r : rows) {
+        if (r.kind != kind) continue;
+        char tolerance[32];
+        if (r.lower_bound) std::snprintf(tolerance, sizeof tolerance, "%s", "> ref");
+        else std::snprintf(tolerance, sizeof tolerance, "%.3g", r.tolerance);
+        std::printf("%-44s %12.4g %12.4g %10s  %-5s  %s\n", (r.quantity + " [" + r.unit + "]").c_str(), r.ours,
+                    r.reference, tolerance, row_status(r), r.source.c_str());
+        if (r.informational) std::printf("%44s   info: %s\n", "", r.note.c_str());
+        else if (r.limitation)
+          std::printf("%44s   known limitation: %s; %s\n", "", r.miss.c_str(), r.limitation_reason.c_str());
+        else if (!r.pass) std::printf("%44s   FAILED: %s (%s)\n", "", r.miss.c_str(), r.id.c_str());
+      }
     }
-    int info = 0, limits = 0;
-    for (const ValidationRow& r : rows) info += r.informational ? 1 : 0;
-    for (const ValidationRow& r : rows) limits += r.limitation ? 1 : 0;
-    std::printf("\n%zu rows: %d failed; %d known limitations (LIMIT, docs/validation.md); %d informational "
+    std::printf("\n%zu rows: %d failed; %d known limitations (LIMIT, the table in docs/validation.md); %d informational "
                 "(published value inconsistent with its own data)\n",
                 rows.size(), failures, limits, info);
+    for (const ValidationRow& r : rows)
+      if (is_failure(r)) std::printf("failed: %s\n", r.id.c_str());
   }
   return failures == 0 ? 0 : 1;
 }

@@ -67,6 +67,7 @@ target_compile_options(eyesim_interop PRIVATE ${EYESIM_WARNINGS})
 
 add_library(eyesim_validation
   src/validation/validation.cpp
+  src/validation/known_limitations.cpp
   src/validation/opensim_replay.cpp
   ${EMBEDDED_REFERENCE_CPP})
 target_include_directories(eyesim_validation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -34,7 +34,7 @@ add_executable(validation_tests
   validation/opensim_crosscheck_test.cpp)
 target_include_directories(validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(validation_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(validation_tests PRIVATE eyesim_validation GTest::gtest_main)
+target_link_libraries(validation_tests PRIVATE eyesim_validation nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(validation_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 # The `eyesim` executable as a user runs it: exit codes, messages, JSON.
@@ -48,7 +48,8 @@ gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 add_executable(clinical_tests
   unit/clinical/patient_test.cpp
   unit/clinical/osim_export_patient_test.cpp
-  validation/hess_validation_test.cpp)
+  validation/hess_validation_test.cpp
+  validation/validation_table_test.cpp)
 target_include_directories(clinical_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(clinical_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(clinical_tests PRIVATE eyesim_clinical nlohmann_json::nlohmann_json GTest::gtest_main)

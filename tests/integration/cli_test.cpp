@@ -750,4 +750,45 @@ TEST_P(ExportBadInput, ExitsTwoAndNamesTheArgument) {
   EXPECT_EQ(std::fopen("x.osim", "r"), nullptr) << "nothing may be written";
 }
 
+// Validation that can fail (issue 12): a copy of the built-in model whose burst force reserve is
+// 1.3 instead of 2.145 makes every saccade too slow and too long. Those eight rows (peak velocity at
+// 5/15/30 deg, duration at 5/10/15/20/30 deg) must fail `validate --model`, exit 1, and be named —
+// even the 5 deg peak, whose known limitation is being too *fast*.
+TEST(Cli, ValidateFailsAModelWhoseSaccadesLeaveTheHumanBand) {
+  std::ifstream in(EYESIM_SOURCE_DIR "/engine/models/openeyesim-2016.json");
+  ASSERT_TRUE(in);
+  auto model = nlohmann::json::parse(in);
+  model["burst_force_reserve"] = 1.3;
+  const std::string path = ::testing::TempDir() + "slow_bursts_" + std::to_string(getpid()) + ".json";
+  {
+    std::ofstream out(path);
+    out << model.dump();
+  }
+  const CliRun r = run("validate --model " + path + " --json");
+  const CliRun text = run("validate --model " + path);
+  std::remove(path.c_str());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(text.code, 1) << text.err;
+  const auto j = nlohmann::json::parse(r.out);
+  nlohmann::json rows = nlohmann::json::object();  // id -> row, validation and calibration rows alike
+  for (const char* group : {"rows", "calibration_rows"})
+    for (const auto& row : j[group]) rows[row["id"].get<std::string>()] = row;
+  int failed = 0;
+  for (const char* id : {"saccade.peak_velocity.5", "saccade.peak_velocity.15", "saccade.peak_velocity.30",
+                         "saccade.duration.5", "saccade.duration.10", "saccade.duration.15", "saccade.duration.20",
+                         "saccade.duration.30"}) {
+    SCOPED_TRACE(id);
+    ASSERT_TRUE(rows.contains(id));
+    EXPECT_EQ(rows[id]["status"], "FAIL");
+    EXPECT_FALSE(rows[id]["limitation"].get<bool>());
+    const std::string miss = rows[id]["miss"];
+    EXPECT_NE(miss.find(std::string(id).find("peak") != std::string::npos ? "too slow by" : "too long by"),
+              std::string::npos)
+        << miss;
+    EXPECT_NE(text.out.find(std::string("failed: ") + id + "\n"), std::string::npos) << text.out;
+    ++failed;
+  }
+  EXPECT_GE(j["failures"].get<int>(), failed);
+}
+
 }  // namespace

@@ -1,6 +1,7 @@
 // Dynamics against physiology (issue #4): the seed's firing-rate saccades keep the vertical and
 // torsional components still; near fixation converges each eye by atan(IPD/2 / d); the plant's
-// dominant time constant is Robinson's 0.2 s (the calibration of the tissue viscosity).
+// dominant time constant is Robinson's 0.2 s (the calibration of the tissue viscosity; also the
+// calibration row plant.time_constant of `eyesim validate`).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include "eyesim/engine/frames.hpp"
 #include "eyesim/engine/model_io.hpp"
 #include "eyesim/engine/units.hpp"
+#include "eyesim/engine/validation.hpp"
 #include "test_support.hpp"
 
 namespace eyesim {
@@ -60,18 +62,7 @@ TEST(DynamicsValidation, NearFixationConverges) {
 // The whole plant's dominant time constant — 63 % of the return after a step of innervation from
 // 20° to primary — is 0.2 s (Robinson 1964), the value the tissue viscosity was chosen for.
 TEST(DynamicsValidation, PlantTimeConstant) {
-  InnervationOptions law;
-  law.objective = InnervationObjective::Tonic;
-  const ExcitationFunction u = make_gaze_sequence(model().right, model().left,
-                                                  {{0, {deg_to_rad(20), 0}, false}, {0.005, {0, 0}, false}}, law);
-  SimulationOptions o;
-  o.simulate_left = false;
-  const auto traj = simulate(model().right, model().left, u, 1.5, 2000, o);
-  const double h0 = traj.front().right.pose.h, h1 = traj.back().right.pose.h;
-  double t63 = -1;
-  for (const auto& s : traj)
-    if (t63 < 0 && (s.right.pose.h - h0) > 0.632 * (h1 - h0)) t63 = s.time - 0.005;
-  EXPECT_NEAR(t63, 0.2, 0.02);
+  EXPECT_NEAR(compute_plant_time_constant(model()), 0.2, 0.02);
 }
 
 // The paper says its model turns the eye at up to 900–1000 °/s; the issue asks that no input exceed

@@ -286,8 +286,8 @@ TEST(Hess, RandomPatientsNeverProduceNaN) {
   std::printf("random patients: %d points, %d flagged as not converged\n", points, flagged);
 }
 
-// The clinical rows of `eyesim validate`: every check passes; a known limitation still disagrees
-// and says why.
+// The clinical rows of `eyesim validate`: every check passes, except the reviewed known limitations
+// (validation.hpp), which disagree in their listed direction, say by how much and why.
 TEST(Hess, ClinicalValidationRows) {
   const auto rows = run_clinical_validation();
   ASSERT_GE(rows.size(), 5u);
@@ -296,9 +296,10 @@ TEST(Hess, ClinicalValidationRows) {
     EXPECT_TRUE(std::isfinite(r.ours));
     if (r.limitation) {
       EXPECT_FALSE(r.pass);
-      EXPECT_FALSE(r.note.empty());
+      EXPECT_FALSE(r.miss.empty());
+      EXPECT_FALSE(r.limitation_reason.empty());
     } else {
-      EXPECT_TRUE(r.pass) << r.ours << " vs " << r.reference;
+      EXPECT_TRUE(r.pass) << r.ours << " vs " << r.reference << ": " << r.miss;
     }
   }
 }

@@ -128,6 +128,7 @@ std::vector<ValidationRow> run_opensim_crosscheck() {
     r.informational = true;
     rows.push_back(r);
   }
+  apply_known_limitations(rows);
   return rows;
 }
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "eyesim/engine/dynamics.hpp"
 #include "eyesim/engine/excitation.hpp"
 #include "eyesim/engine/innervation.hpp"
 #include "eyesim/engine/main_sequence.hpp"
@@ -17,7 +18,7 @@ namespace {
 
 constexpr auto row = make_validation_row;
 
-std::string fmt_mm2(double x) {
+std::string fmt_mm2(double x) {  // two decimals
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", x);
   return buf;
@@ -51,14 +52,9 @@ void add_innervation_rows(const OculomotorModel& model, std::vector<ValidationRo
   rows.push_back(row("innervation.statics_round_trip", "innervate then statics: worst pose error (5 deg grid)", "deg",
                      units::rad_to_deg(worst), 0.0, 0.01, "issue #3 acceptance: within 0.01 deg of the target",
                      "reachable grid points, both eyes, Listing torsion; the unreachable ones are the next row"));
-  {
-    ValidationRow r = row("innervation.listing_unreachable", "Listing targets out of reach in the ±30 deg field", "points",
-                          unreachable, 0, 0.5, "a healthy eye reaches its whole ±30 deg field (clinical Hess outer field)",
-                          "up-and-out/up-and-in corners (el >= 25 deg): the weak elevators (IO 26.6 g, SR 55.9 g) cannot "
-                          "hold Listing's extorsion/intorsion there with these parameters; docs/validation.md");
-    r.limitation = !r.pass;
-    rows.push_back(r);
-  }
+  rows.push_back(row("innervation.listing_unreachable", "Listing targets out of reach in the ±30 deg field", "points",
+                     unreachable, 0, 0.5, "a healthy eye reaches its whole ±30 deg field (clinical Hess outer field)",
+                     "both eyes, 5 deg grid, Listing torsion"));
 
   // Listing's law from the mechanics? With torsion free, how far does the effort-optimal torsion
   // land from Listing's plane over the ±30° field (10° grid, right eye)?
@@ -75,9 +71,8 @@ void add_innervation_rows(const OculomotorModel& model, std::vector<ValidationRo
                           "deg", units::rad_to_deg(worst_free), 0, 1.0,
                           "Listing's plane is ~1 deg thick in humans (Haslwanter 1995); the seed and Miller argue "
                           "pulleys produce Listing's law",
-                          "fixed (passive) pulleys do not: effort-optimal torsion follows the muscles' torque "
-                          "directions (e.g. intorsion in straight upgaze); docs/validation.md");
-    r.limitation = !r.pass;
+                          "10 deg grid of the ±30 deg field, right eye, torsion free");
+    r.above_word = "farther from Listing's plane";
     rows.push_back(r);
   }
 
@@ -92,47 +87,37 @@ void add_innervation_rows(const OculomotorModel& model, std::vector<ValidationRo
   };
   const char* collins = "Collins 1975 (via issue #3): 8-20 g per horizontal rectus in primary position";
   const char* collins15 = "Collins 1975 (via issue #3): 8-12 g about 15 deg out of the muscle's field";
-  rows.push_back(row("tension.primary.LR.tonic", "LR tension at primary, tonic law a0=0.1", "g",
-                     tension_g(0, Muscle::LR, tonic), 14, 6, collins, "range 8-20 g"));
-  rows.push_back(row("tension.primary.MR.tonic", "MR tension at primary, tonic law a0=0.1", "g",
-                     tension_g(0, Muscle::MR, tonic), 14, 6, collins, "range 8-20 g"));
-  rows.push_back(row("tension.out15.LR.tonic", "LR tension 15 deg out of field (adducted), tonic", "g",
-                     tension_g(-15, Muscle::LR, tonic), 10, 2, collins15, "range 8-12 g; right eye az -15 = adduction"));
-  {
-    ValidationRow r = row("tension.out15.MR.tonic", "MR tension 15 deg out of field (abducted), tonic", "g",
-                          tension_g(15, Muscle::MR, tonic), 10, 2, collins15,
-                          "range 8-12 g; right eye az +15 = abduction");
-    if (!r.pass) {
-      // Investigated: almost all of it is passive — the stretched MR's UPAT passive curve (onset
-      // 0.18 l_opt below the optimum) rises faster than Collins' muscles; docs/validation.md.
-      r.limitation = true;
-      r.note = "the stretched MR's passive force (UPAT's passive curve placed at the optimum) rises faster than "
-               "Collins' data; docs/validation.md";
-    }
+  // a0 was calibrated on these four (docs/model.md §Innervation): calibration rows, kept as
+  // regression checks.
+  auto tension_row = [&](std::string id, std::string quantity, double ours, double reference, double tolerance,
+                         const char* source, std::string note, RowKind kind) {
+    ValidationRow r = row(std::move(id), std::move(quantity), "g", ours, reference, tolerance, source, std::move(note));
+    r.kind = kind;
+    r.above_word = "too strong";
+    r.below_word = "too weak";
     rows.push_back(r);
-  }
-  {
-    ValidationRow r = row("tension.primary.LR.effort", "LR tension at primary, pure effort sum a^2", "g",
-                          tension_g(0, Muscle::LR, InnervationOptions{}), 14, 6, collins,
-                          "pure sum a^2 innervates almost nothing at primary because the passive forces balance "
-                          "there: why the clinic uses the tonic law (DESIGN.md, docs/model.md)");
-    r.limitation = !r.pass;
-    rows.push_back(r);
-  }
+  };
+  tension_row("tension.primary.LR.tonic", "LR tension at primary, tonic law a0=0.1", tension_g(0, Muscle::LR, tonic),
+              14, 6, collins, "range 8-20 g; a0 was calibrated on it (docs/model.md)", RowKind::Calibration);
+  tension_row("tension.primary.MR.tonic", "MR tension at primary, tonic law a0=0.1", tension_g(0, Muscle::MR, tonic),
+              14, 6, collins, "range 8-20 g; a0 was calibrated on it (docs/model.md)", RowKind::Calibration);
+  tension_row("tension.out15.LR.tonic", "LR tension 15 deg out of field (adducted), tonic",
+              tension_g(-15, Muscle::LR, tonic), 10, 2, collins15,
+              "range 8-12 g; right eye az -15 = adduction; a0 was calibrated on it", RowKind::Calibration);
+  tension_row("tension.out15.MR.tonic", "MR tension 15 deg out of field (abducted), tonic",
+              tension_g(15, Muscle::MR, tonic), 10, 2, collins15,
+              "range 8-12 g; right eye az +15 = abduction; a0 was calibrated on it", RowKind::Calibration);
+  tension_row("tension.primary.LR.effort", "LR tension at primary, pure effort sum a^2",
+              tension_g(0, Muscle::LR, InnervationOptions{}), 14, 6, collins,
+              "range 8-20 g; pure sum a^2 has no tuned parameter", RowKind::Validation);
   // Collins' parabola: each horizontal rectus pulls harder 30° into its field than at primary.
   for (Muscle m : {Muscle::LR, Muscle::MR}) {
     const double in_field_az = m == Muscle::LR ? 30 : -30;  // right eye: LR abducts (az +), MR adducts
     const double rise = tension_g(in_field_az, m, tonic) - tension_g(0, m, tonic);
     const std::string name(muscle_name(m));
-    ValidationRow r{"tension.rise30." + name, name + " tension rise, primary to 30 deg in field, tonic", "g", rise, 0,
-                    0, "Collins 1975 (via issue #3): tension rises into the field (towards ~40 g at extreme gaze)",
-                    "check: rise > 0", rise > 0};
-    if (!r.pass) {
-      r.limitation = true;
-      r.note = "the agonist shortens to ~0.68 l_opt, on UPAT's steep ascending limb (f_L ~0.35), and the optimiser "
-               "lowers its antagonist instead of raising it; docs/validation.md";
-    }
-    rows.push_back(r);
+    rows.push_back(make_lower_bound_row(
+        "tension.rise30." + name, name + " tension rise, primary to 30 deg in field, tonic", "g", rise, 0,
+        "Collins 1975 (via issue #3): tension rises into the field (towards ~40 g at extreme gaze)", "check: rise > 0"));
   }
 }
 
@@ -147,10 +132,9 @@ void add_dynamics_rows(const OculomotorModel& model, std::vector<ValidationRow>&
   std::vector<double> amplitudes;
   for (const Human& h : human) amplitudes.push_back(h.amplitude);
   const std::vector<SaccadeMetrics> ms = compute_main_sequence(model, amplitudes);
-  const char* why = "nothing here is fitted to the main sequence: the burst's saturation constant (9 deg) is "
-                    "Broomhead et al.'s, v_max OpenSim's default, the burst reserve UPAT's F_max, the viscosity "
-                    "Robinson's 0.2 s; small saccades come out a little fast (VOG peak velocities are a lower "
-                    "bound, the issue says); docs/validation.md";
+  // Nothing here is fitted to the main sequence: the burst's saturation constant (9 deg) is
+  // Broomhead et al.'s, v_max OpenSim's default, the burst reserve UPAT's F_max, the viscosity
+  // Robinson's 0.2 s (docs/validation.md).
   for (size_t k = 0; k < human.size(); ++k) {
     const Human& h = human[k];
     const std::string a = std::to_string(static_cast<int>(h.amplitude));
@@ -159,14 +143,16 @@ void add_dynamics_rows(const OculomotorModel& model, std::vector<ValidationRow>&
                              ms[k].peak_velocity_dps, h.peak, h.sd,
                              "human main sequence (infrared VOG; issue #4): 213/352/455 deg/s +- SD at 5/15/30 deg",
                              "one SD of the normative values");
-      if (!pv.pass) pv.limitation = true, pv.note = why;
+      pv.above_word = "too fast";
+      pv.below_word = "too slow";
       rows.push_back(pv);
     }
     const double human_duration = 2.2 * h.amplitude + 21;
     ValidationRow du = row("saccade.duration." + a, a + " deg saccade: duration (speed > 20 deg/s)", "ms",
                            ms[k].duration_ms, human_duration, 0.2 * human_duration,
                            "human main sequence: duration ~ 2.2*A + 21 ms", "+-20 %");
-    if (!du.pass) du.limitation = true, du.note = why;
+    du.above_word = "too long";
+    du.below_word = "too short";
     rows.push_back(du);
     rows.push_back(row("saccade.landing." + a, a + " deg saccade: distance from the target where the eye stops", "deg",
                        ms[k].landing_error_deg, 0, 0.5, "issue #4: final position within 0.5 deg of the target",
@@ -177,13 +163,58 @@ void add_dynamics_rows(const OculomotorModel& model, std::vector<ValidationRow>&
   }
 }
 
+// The tissue viscosity was bisected to Robinson's 0.2 s (docs/model.md §Tissue viscosity): a
+// calibration row.
+void add_plant_time_constant_row(const OculomotorModel& model, std::vector<ValidationRow>& rows) {
+  const double t63 = compute_plant_time_constant(model);
+  ValidationRow r = row("plant.time_constant", "plant time constant (63 % of the return from 20 deg)", "s", t63, 0.2,
+                        0.02, "Robinson 1964: the oculomotor plant's dominant time constant ~0.2 s",
+                        "the tissue viscosity was bisected to it (docs/model.md): a regression check");
+  r.kind = RowKind::Calibration;
+  r.above_word = "too slow";
+  r.below_word = "too fast";
+  rows.push_back(r);
+}
+
 }  // namespace
+
+double compute_plant_time_constant(const OculomotorModel& model) {
+  using units::deg_to_rad;
+  constexpr double kStepTime = 0.005;  // s: the innervation steps back to primary here
+  InnervationOptions law;
+  law.objective = InnervationObjective::Tonic;
+  const ExcitationFunction u = make_gaze_sequence(model.right, model.left,
+                                                  {{0, {deg_to_rad(20), 0}, false}, {kStepTime, {0, 0}, false}}, law);
+  SimulationOptions o;
+  o.simulate_left = false;
+  const auto traj = simulate(model.right, model.left, u, 1.5, 2000, o);
+  const double h0 = traj.front().right.pose.h, h1 = traj.back().right.pose.h;
+  for (const auto& s : traj)
+    if ((s.right.pose.h - h0) > 0.632 * (h1 - h0)) return s.time - kStepTime;
+  return std::numeric_limits<double>::quiet_NaN();
+}
 
 ValidationRow make_validation_row(std::string id, std::string quantity, std::string unit, double ours,
                                   double reference, double tolerance, std::string source, std::string note) {
-  ValidationRow r{std::move(id), std::move(quantity), std::move(unit), ours, reference, tolerance,
-                  std::move(source), std::move(note), false};
+  ValidationRow r;
+  r.id = std::move(id);
+  r.quantity = std::move(quantity);
+  r.unit = std::move(unit);
+  r.ours = ours;
+  r.reference = reference;
+  r.tolerance = tolerance;
+  r.source = std::move(source);
+  r.note = std::move(note);
   r.pass = std::isfinite(ours) && std::abs(ours - reference) <= tolerance;
+  return r;
+}
+
+ValidationRow make_lower_bound_row(std::string id, std::string quantity, std::string unit, double ours, double bound,
+                                   std::string source, std::string note) {
+  ValidationRow r = make_validation_row(std::move(id), std::move(quantity), std::move(unit), ours, bound, 0,
+                                        std::move(source), std::move(note));
+  r.lower_bound = true;
+  r.pass = std::isfinite(ours) && ours > bound;
   return r;
 }
 
@@ -202,28 +233,21 @@ std::vector<ValidationRow> run_engine_validation(const OculomotorModel& model) {
                      "Duane's text via reference/clinical-conventions.md b4 (~15 deg at 40/40)",
                      "the source gives whole degrees"));
 
-  // Orbital tissue: the seed's claim about the cubic term, and UPAT's unit conversion.
+  // Orbital tissue: the seed's claim about the cubic term, on the loaded model's tissue. The share
+  // is a ratio of torques, so it needs no unit conversion: k3·θ³ / (k·θ + k3·θ³) at θ = 20°.
   {
-    const double e = 20.0;  // deg
-    const double linear = 0.48 * e, cubic = 1.56e-4 * e * e * e;
-    rows.push_back(row("tissue.cubic_share_20deg", "cubic share of tissue force at 20 deg (k_p=0.48)", "%",
-                       100 * cubic / (linear + cubic), 11.0, 1.0,
-                       "OpenEyeSim paper, 'Other components': 'around 11% of total elasticity force'",
-                       "holds with Robinson's k_p = 0.48 g/deg; with the model's k_p = 0.32 the share is " +
-                           std::to_string(100 * cubic / (0.32 * e + cubic)).substr(0, 4) + "% (docs/validation.md)"));
-  }
-  {
-    const double R = model.right.globe_radius;
-    const double deg = 180.0 / units::kPi;
-    // Same conversion as the loader, applied to UPAT's inputs (0.33 g/deg, 1.56 g/deg³·1e-4).
-    const double k_lin = 0.33 * units::kGramForce * deg * R;
-    const double k_cub = 1.56e-4 * units::kGramForce * deg * deg * deg * R;
-    rows.push_back(row("tissue.k_linear_upat", "tissue k_linear from 0.33 g/deg", "mN*m/rad", k_lin * 1e3, 2.225,
-                       0.001, "UPAT eye model (Filip et al. 2018) ms.tex / Simulation.cpp: 0.002225 N*m/rad",
-                       "checks our g/deg -> N*m/rad conversion at R = 12 mm"));
-    rows.push_back(row("tissue.k_cubic_upat", "tissue k_cubic from 1.56e-4 g/deg^3", "mN*m/rad^3", k_cub * 1e3,
-                       3.45297, 0.0005, "UPAT Simulation.cpp: 34.5297e-4 N*m/rad^3",
-                       "checks the cubic conversion including the 1e-4 factor"));
+    const OrbitalTissueParameters& tissue = model.right.tissue;
+    const double e = deg_to_rad(20);
+    const double linear = tissue.k_linear * e, cubic = tissue.k_cubic * e * e * e;
+    const double k_p_g_per_deg = units::N_to_gf(tissue.k_linear * deg_to_rad(1) / model.right.globe_radius);
+    ValidationRow r = row("tissue.cubic_share_20deg", "cubic share of the model's tissue force at 20 deg", "%",
+                          linear + cubic > 0 ? 100 * cubic / (linear + cubic) : std::numeric_limits<double>::quiet_NaN(),
+                          11.0, 1.0, "OpenEyeSim paper, 'Other components': 'around 11% of total elasticity force'",
+                          "the paper's figure holds for Robinson's k_p = 0.48 g/deg, not for the 0.32 g/deg the paper "
+                          "itself uses; the model's k_p is " + fmt_mm2(k_p_g_per_deg) +
+                              " g/deg (docs/validation.md): shown, not checked");
+    r.informational = true;
+    rows.push_back(r);
   }
 
   // Primary-position path lengths against the seed's Table 1 "Length" row. Several Table 1
@@ -260,6 +284,8 @@ std::vector<ValidationRow> run_engine_validation(const OculomotorModel& model) {
   }
   add_innervation_rows(model, rows);
   add_dynamics_rows(model, rows);
+  add_plant_time_constant_row(model, rows);
+  apply_known_limitations(rows);
   return rows;
 }
 
