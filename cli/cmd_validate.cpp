@@ -30,6 +30,91 @@ velocity and duration against amplitude over the human normative band; the exten
 Exit codes: 0 no row failed, 1 at least one failed (their ids are listed), 2 bad input.
 )";
 
+struct Counts {
+  int failures = 0, limits = 0, info = 0;
+};
+
+Counts count(const std::vector<ValidationRow>& rows) {
+  Counts c;
+  for (const ValidationRow& r : rows) {
+    c.failures += is_failure(r) ? 1 : 0;
+    c.limits += r.limitation ? 1 : 0;
+    c.info += r.informational ? 1 : 0;
+  }
+  return c;
+}
+
+// `--json`: the validation rows and, apart, the calibration rows (docs/cli.md).
+void print_json(const OculomotorModel& model, const std::vector<ValidationRow>& rows) {
+  nlohmann::json groups[2] = {nlohmann::json::array(), nlohmann::json::array()};
+  for (const ValidationRow& r : rows)
+    groups[r.kind == RowKind::Calibration ? 1 : 0].push_back(
+        {{"id", r.id}, {"kind", row_kind_name(r.kind)}, {"quantity", r.quantity}, {"unit", r.unit},
+         {"ours", r.ours}, {"reference", r.reference}, {"tolerance", r.tolerance}, {"lower_bound", r.lower_bound},
+         {"source", r.source}, {"status", row_status(r)}, {"pass", r.pass}, {"informational", r.informational},
+         {"limitation", r.limitation}, {"note", r.note}, {"miss", r.miss}, {"limitation_reason", r.limitation_reason}});
+  const Counts c = count(rows);
+  std::printf("%s\n", nlohmann::json{{"model", model.name}, {"rows", groups[0]}, {"calibration_rows", groups[1]},
+                                      {"failures", c.failures}, {"limitations", c.limits}, {"informational", c.info}}
+                           .dump(2)
+                           .c_str());
+}
+
+// The text table: validation rows first, then the calibration rows, then the failing ids.
+void print_text(const OculomotorModel& model, const std::vector<ValidationRow>& rows) {
+  std::printf("validation of model %s\n", model.name.c_str());
+  for (const RowKind kind : {RowKind::Validation, RowKind::Calibration}) {
+    std::printf("\n%s\n", kind == RowKind::Validation
+                              ? "Validation rows (independent references):"
+                              : "Calibration rows (a parameter was tuned to the reference; regression checks):");
+    std::printf("%-44s %12s %12s %10s  %-5s  %s\n", "quantity", "ours", "reference", "tolerance", "", "source");
+    for (const ValidationRow& r : rows) {
+      if (r.kind != kind) continue;
+      char tolerance[32];
+      if (r.lower_bound) std::snprintf(tolerance, sizeof tolerance, "%s", "> ref");
+      else std::snprintf(tolerance, sizeof tolerance, "%.3g", r.tolerance);
+      std::printf("%-44s %12.4g %12.4g %10s  %-5s  %s\n", (r.quantity + " [" + r.unit + "]").c_str(), r.ours,
+                  r.reference, tolerance, row_status(r), r.source.c_str());
+      if (r.informational) std::printf("%44s   info: %s\n", "", r.note.c_str());
+      else if (r.limitation)
+        std::printf("%44s   known limitation: %s; %s\n", "", r.miss.c_str(), r.limitation_reason.c_str());
+      else if (!r.pass) std::printf("%44s   FAILED: %s (%s)\n", "", r.miss.c_str(), r.id.c_str());
+    }
+  }
+  const Counts c = count(rows);
+  std::printf("\n%zu rows: %d failed; %d known limitations (LIMIT, the table in docs/validation.md); %d informational "
+              "(published value inconsistent with its own data)\n",
+              rows.size(), c.failures, c.limits, c.info);
+  for (const ValidationRow& r : rows)
+    if (is_failure(r)) std::printf("failed: %s\n", r.id.c_str());
+}
+
+void write_main_sequence_plot(const OculomotorModel& model, const std::string& path, reports::ImageFormat format) {
+  std::fprintf(stderr, "validate: simulating the main sequence for the plot...\n");
+  std::vector<reports::MainSequencePoint> points;
+  for (const SaccadeMetrics& m : compute_main_sequence(model, {5, 10, 15, 20, 30}))
+    points.push_back({m.amplitude_deg, m.peak_velocity_dps, m.duration_ms});
+  reports::PlotStyle style;
+  style.title = "Saccade main sequence, right eye, model " + model.name;
+  write_file_atomically(path, reports::render_main_sequence_plot(points, style, format));
+}
+
+void write_opensim_plot(const std::string& path, reports::ImageFormat format) {
+  const UpatReferenceRun run = load_upat_reference_run();
+  const OpenSimReplay r = replay_opensim_run(run.imported, run.controls, run.states, false);
+  std::vector<reports::ComparisonPanel> panels(3);
+  for (int k = 0; k < 3; ++k) {
+    panels[k].y_label = r.coordinate_names[k] + " (deg)";
+    for (size_t i = 0; i < r.time.size(); ++i) {
+      panels[k].ours.push_back(units::rad_to_deg(r.ours[i][k]));
+      panels[k].reference.push_back(units::rad_to_deg(r.theirs[i][k]));
+    }
+  }
+  reports::PlotStyle style;
+  style.title = "UPAT v4 driven by OpenSim's recorded controls: eyesim (ROS2) vs OpenSim 4.0, right eye";
+  write_file_atomically(path, reports::render_comparison_plot(r.time, panels, "eyesim", "OpenSim 4.0", style, format));
+}
+
 }  // namespace
 
 int run_validate(const Argv& argv) {
@@ -55,80 +140,11 @@ int run_validate(const Argv& argv) {
   // The OpenSim cross-check runs on its own model (UPAT v4, compiled in), whatever --model says.
   const std::vector<ValidationRow> opensim = run_opensim_crosscheck();
   rows.insert(rows.end(), opensim.begin(), opensim.end());
-  if (plot_path) {
-    std::fprintf(stderr, "validate: simulating the main sequence for the plot...\n");
-    std::vector<reports::MainSequencePoint> points;
-    for (const SaccadeMetrics& m : compute_main_sequence(model, {5, 10, 15, 20, 30}))
-      points.push_back({m.amplitude_deg, m.peak_velocity_dps, m.duration_ms});
-    reports::PlotStyle style;
-    style.title = "Saccade main sequence, right eye, model " + model.name;
-    write_file_atomically(*plot_path, reports::render_main_sequence_plot(points, style, plot_format.value()));
-  }
-  if (opensim_plot) {
-    const UpatReferenceRun run = load_upat_reference_run();
-    const OpenSimReplay r = replay_opensim_run(run.imported, run.controls, run.states, false);
-    std::vector<reports::ComparisonPanel> panels(3);
-    for (int k = 0; k < 3; ++k) {
-      panels[k].y_label = r.coordinate_names[k] + " (deg)";
-      for (size_t i = 0; i < r.time.size(); ++i) {
-        panels[k].ours.push_back(units::rad_to_deg(r.ours[i][k]));
-        panels[k].reference.push_back(units::rad_to_deg(r.theirs[i][k]));
-      }
-    }
-    reports::PlotStyle style;
-    style.title = "UPAT v4 driven by OpenSim's recorded controls: eyesim (ROS2) vs OpenSim 4.0, right eye";
-    write_file_atomically(*opensim_plot, reports::render_comparison_plot(r.time, panels, "eyesim", "OpenSim 4.0", style,
-                                                                         *opensim_format));
-  }
-  int failures = 0, limits = 0, info = 0;
-  for (const ValidationRow& r : rows) {
-    failures += is_failure(r) ? 1 : 0;
-    limits += r.limitation ? 1 : 0;
-    info += r.informational ? 1 : 0;
-  }
-  // Validation rows first, then the calibration rows (tuned to their own reference: regression
-  // checks), each group in its own list.
-  const RowKind kinds[2] = {RowKind::Validation, RowKind::Calibration};
-  if (args.flag("--json")) {
-    nlohmann::json groups[2] = {nlohmann::json::array(), nlohmann::json::array()};
-    for (const ValidationRow& r : rows)
-      groups[r.kind == RowKind::Calibration ? 1 : 0].push_back(
-          {{"id", r.id}, {"kind", row_kind_name(r.kind)}, {"quantity", r.quantity}, {"unit", r.unit},
-           {"ours", r.ours}, {"reference", r.reference}, {"tolerance", r.tolerance},
-           {"lower_bound", r.lower_bound}, {"source", r.source}, {"status", row_status(r)}, {"pass", r.pass},
-           {"informational", r.informational}, {"limitation", r.limitation}, {"note", r.note}, {"miss", r.miss},
-           {"limitation_reason", r.limitation_reason}});
-    std::printf("%s\n", nlohmann::json{{"model", model.name}, {"rows", groups[0]}, {"calibration_rows", groups[1]},
-                                        {"failures", failures}, {"limitations", limits}, {"informational", info}}
-                             .dump(2)
-                             .c_str());
-  } else {
-    std::printf("validation of model %s\n", model.name.c_str());
-    for (const RowKind kind : kinds) {
-      std::printf("\n%s\n", kind == RowKind::Validation
-                                ? "Validation rows (independent references):"
-                                : "Calibration rows (a parameter was tuned to the reference; regression checks):");
-      std::printf("%-44s %12s %12s %10s  %-5s  %s\n", "quantity", "ours", "reference", "tolerance", "", "source");
-      for (const ValidationRow& r : rows) {
-        if (r.kind != kind) continue;
-        char tolerance[32];
-        if (r.lower_bound) std::snprintf(tolerance, sizeof tolerance, "%s", "> ref");
-        else std::snprintf(tolerance, sizeof tolerance, "%.3g", r.tolerance);
-        std::printf("%-44s %12.4g %12.4g %10s  %-5s  %s\n", (r.quantity + " [" + r.unit + "]").c_str(), r.ours,
-                    r.reference, tolerance, row_status(r), r.source.c_str());
-        if (r.informational) std::printf("%44s   info: %s\n", "", r.note.c_str());
-        else if (r.limitation)
-          std::printf("%44s   known limitation: %s; %s\n", "", r.miss.c_str(), r.limitation_reason.c_str());
-        else if (!r.pass) std::printf("%44s   FAILED: %s (%s)\n", "", r.miss.c_str(), r.id.c_str());
-      }
-    }
-    std::printf("\n%zu rows: %d failed; %d known limitations (LIMIT, the table in docs/validation.md); %d informational "
-                "(published value inconsistent with its own data)\n",
-                rows.size(), failures, limits, info);
-    for (const ValidationRow& r : rows)
-      if (is_failure(r)) std::printf("failed: %s\n", r.id.c_str());
-  }
-  return failures == 0 ? 0 : 1;
+  if (plot_path) write_main_sequence_plot(model, *plot_path, *plot_format);
+  if (opensim_plot) write_opensim_plot(*opensim_plot, *opensim_format);
+  if (args.flag("--json")) print_json(model, rows);
+  else print_text(model, rows);
+  return count(rows).failures == 0 ? 0 : 1;
 }
 
 }  // namespace eyesim::cli

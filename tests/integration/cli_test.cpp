@@ -789,6 +789,11 @@ TEST(Cli, ValidateFailsAModelWhoseSaccadesLeaveTheHumanBand) {
     ++failed;
   }
   EXPECT_GE(j["failures"].get<int>(), failed);
+  // The calibration rows are listed apart from the validation rows.
+  for (const auto& row : j["calibration_rows"]) EXPECT_EQ(row["kind"], "calibration") << row["id"];
+  for (const auto& row : j["rows"]) EXPECT_EQ(row["kind"], "validation") << row["id"];
+  EXPECT_EQ(rows["plant.time_constant"]["kind"], "calibration");
+  EXPECT_NE(text.out.find("Calibration rows"), std::string::npos);
 }
 
 }  // namespace

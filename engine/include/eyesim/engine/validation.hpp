@@ -27,8 +27,8 @@ const char* row_kind_name(RowKind kind);
 
 /// How a row's value misses its reference.
 enum class Miss {
-  Above,  ///< ours > reference + tolerance (or, for a lower bound, never)
-  Below,  ///< ours < reference − tolerance (or, for a lower bound, ours <= reference)
+  Above,  ///< ours > reference + tolerance (a lower bound never misses above)
+  Below,  ///< ours < reference − tolerance, or, for a lower bound, ours <= reference
 };
 
 struct ValidationRow {
@@ -78,8 +78,9 @@ struct KnownLimitation {
 /// The one reviewed table: every row that may be LIMIT, engine and clinical alike.
 std::span<const KnownLimitation> known_limitations();
 
-/// The direction in which `row` misses its tolerance, or nothing meaningful if it passes or is
-/// not finite. Precondition: !row.pass and std::isfinite(row.ours).
+/// The direction in which `row` misses its tolerance: Below for a failed lower bound, otherwise
+/// Above iff ours > reference. Meaningful only for a row that does not pass and whose value is
+/// finite (apply_known_limitations() asks only then).
 Miss miss_direction(const ValidationRow& row);
 
 /// How the row misses, computed from its numbers, e.g. "too fast by 3.1 deg/s (ours 245.1, band
