@@ -47,35 +47,51 @@ gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 add_executable(clinical_tests
   unit/clinical/patient_test.cpp
   unit/clinical/osim_export_patient_test.cpp
-  validation/hess_validation_test.cpp)
+  validation/hess_validation_test.cpp
+  unit/clinical/muscle_edits_test.cpp
+  unit/clinical/disorders_test.cpp
+  unit/clinical/eye_spec_test.cpp)
 target_include_directories(clinical_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(clinical_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(clinical_tests PRIVATE eyesim_clinical nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(clinical_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
-# libFuzzer target for the patient loader, built with clang (scripts/setup installs clang-14 and
-# its fuzzer runtime); the test suite runs it for a bounded time on the example patients.
+# libFuzzer target for the patient pipeline (tests/fuzz/patient_fuzz.cpp): the loader, then the
+# eyes (build_patient_eyes: every edit, disorder and surgery) and a nine-point Hess of each parsed
+# patient. Built with clang (scripts/setup installs clang-14 and its fuzzer runtime): the fuzz
+# driver and the clinical sources on that path are compiled by clang with coverage, ASan and
+# UBSan; the rest comes from the gcc-built static libraries (same libstdc++, so they link), whose
+# solvers need Ipopt and pugixml but not Simbody (the fuzzer never calls the dynamics, and the
+# archives' Simbody objects are never pulled in). No source including a Simbody header is
+# compiled here, so NDEBUG does not matter. The suite runs it for a bounded time on the example
+# patients; without clang it says so (a CMake message and a test reported as skipped).
 find_program(EYESIM_CLANGXX NAMES clang++-14 clang++)
+set(EYESIM_FUZZ_SECONDS 20 CACHE STRING "Seconds the bounded patient fuzz run takes in ctest")
 if(EYESIM_CLANGXX)
   set(FUZZ_EXE ${CMAKE_CURRENT_BINARY_DIR}/patient_fuzz)
-  get_target_property(JSON_INC nlohmann_json::nlohmann_json INTERFACE_INCLUDE_DIRECTORIES)
+  set(FUZZ_CLANG_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/patient_fuzz.cpp ${PROJECT_SOURCE_DIR}/clinical/src/patient.cpp
+                         ${PROJECT_SOURCE_DIR}/clinical/src/patient_eyes.cpp ${PROJECT_SOURCE_DIR}/clinical/src/hess.cpp)
   add_custom_command(
     OUTPUT ${FUZZ_EXE}
     COMMAND ${EYESIM_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
             -I${PROJECT_SOURCE_DIR}/clinical/include -I${PROJECT_SOURCE_DIR}/engine/include
-            -I${PROJECT_SOURCE_DIR}/clinical/src -I/usr/include/eigen3
-            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/patient_fuzz.cpp ${PROJECT_SOURCE_DIR}/clinical/src/patient.cpp
-            ${PROJECT_SOURCE_DIR}/engine/src/model/atomic_file.cpp
-            ${PROJECT_BINARY_DIR}/clinical/embedded_patients.cpp -o ${FUZZ_EXE}
-    DEPENDS fuzz/patient_fuzz.cpp ${PROJECT_SOURCE_DIR}/clinical/src/patient.cpp
-            ${PROJECT_BINARY_DIR}/clinical/embedded_patients.cpp
+            -I${PROJECT_SOURCE_DIR}/clinical/src -I${PROJECT_BINARY_DIR}/clinical -isystem /usr/include/eigen3
+            ${FUZZ_CLANG_SOURCES} $<TARGET_FILE:eyesim_clinical> $<TARGET_FILE:eyesim_engine>
+            -lpugixml ${IPOPT_LDFLAGS} -o ${FUZZ_EXE}
+    DEPENDS ${FUZZ_CLANG_SOURCES} eyesim_clinical eyesim_engine
     COMMENT "Building the patient fuzzer with clang"
     VERBATIM)
   add_custom_target(patient_fuzz ALL DEPENDS ${FUZZ_EXE})
-  add_dependencies(patient_fuzz eyesim_clinical)
-  add_test(NAME fuzz.patient_loader_bounded
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_bounded.sh ${FUZZ_EXE} ${PROJECT_SOURCE_DIR}/patients 20)
-  set_tests_properties(fuzz.patient_loader_bounded PROPERTIES TIMEOUT 120)
+  add_test(NAME fuzz.patient_pipeline_bounded
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_bounded.sh ${FUZZ_EXE} ${PROJECT_SOURCE_DIR}/patients
+                   ${EYESIM_FUZZ_SECONDS})
+  set_tests_properties(fuzz.patient_pipeline_bounded PROPERTIES TIMEOUT 180)
+else()
+  message(WARNING "clang++ not found: the patient fuzzer (tests/fuzz) is not built; "
+                  "ctest reports fuzz.patient_pipeline_bounded as skipped (install clang-14: scripts/setup)")
+  add_test(NAME fuzz.patient_pipeline_bounded
+           COMMAND bash -c "echo 'skipped: no clang (the patient fuzzer needs clang++ and libFuzzer; see scripts/setup)'; exit 77")
+  set_tests_properties(fuzz.patient_pipeline_bounded PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # Architecture: layer and Simbody containment checks (scripts/check-layers).
