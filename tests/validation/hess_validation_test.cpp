@@ -244,9 +244,13 @@ TEST(Hess, JensenPlicationKnapp) {
   EXPECT_GT(vd_after, vd_before);  // Knapp raises it
 }
 
-// 1,000 random valid patients (parameters within clinical ranges): no NaN anywhere, and every
-// point that did not converge is flagged as such.
+// 1,000 random valid patients (parameters within clinical ranges): no NaN anywhere, every point
+// that did not converge is flagged as such and says why, and such points stay rare. Measured on
+// these 1,000 patients (seed 123, nine points, both charts = 18,000 points): 0 points not converged,
+// 0.0 %. The bound, 0.5 % (90 points), leaves that margin to solver changes that lose a few hard
+// corners, and fails a solver that breaks on one patient in a hundred or more.
 TEST(Hess, RandomPatientsNeverProduceNaN) {
+  constexpr double kMaxNonConvergedShare = 0.005;
   std::mt19937 rng(123);
   std::uniform_real_distribution<double> sev(0, 1), mm(0, 6);
   const char* disorders[] = {"muscle_palsy", "nerve_palsy", "ino", "duane", "restriction", "brown", "pulley_displacement"};
@@ -284,6 +288,8 @@ TEST(Hess, RandomPatientsNeverProduceNaN) {
       }
   }
   std::printf("random patients: %d points, %d flagged as not converged\n", points, flagged);
+  EXPECT_EQ(points, 18000);
+  EXPECT_LE(flagged, kMaxNonConvergedShare * points) << flagged << " of " << points << " points did not converge";
 }
 
 // The clinical rows of `eyesim validate`: every check passes; a known limitation still disagrees
