@@ -750,4 +750,302 @@ TEST_P(ExportBadInput, ExitsTwoAndNamesTheArgument) {
   EXPECT_EQ(std::fopen("x.osim", "r"), nullptr) << "nothing may be written";
 }
 
+
+// ---- Tests for the commands and options that had none (issue 12, item 5). ----
+namespace more {
+
+std::string scratch_dir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "eyesim_" + name + "_" + std::to_string(getpid());
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str()), 0);
+  return dir;
+}
+// stdout of a shell command (pdfinfo, pdftotext, ls).
+std::string shell(const std::string& cmd) {
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  pclose(p);
+  return out;
+}
+// Number of entries in a directory (0 = nothing was written, not even a temporary file).
+int entries(const std::string& dir) { return std::stoi(shell("ls -A '" + dir + "' | wc -l")); }
+int pdf_pages(const std::string& path) {
+  const std::string info = shell("pdfinfo '" + path + "' 2>/dev/null | sed -n 's/^Pages: *//p'");
+  return info.empty() ? -1 : std::stoi(info);
+}
+size_t column(const nlohmann::json& j, const std::string& name) {
+  const auto& c = j["columns"];
+  const auto it = std::find(c.begin(), c.end(), name);
+  EXPECT_NE(it, c.end()) << name;
+  return static_cast<size_t>(it - c.begin());
+}
+// The row at time t [s] (the first at or after it).
+const nlohmann::json& row_at(const nlohmann::json& j, double t) {
+  for (const auto& r : j["rows"])
+    if (r[0].get<double>() >= t - 1e-9) return r;
+  return j["rows"].back();
+}
+nlohmann::json simulate_json(const std::string& args) {
+  const CliRun r = run("simulate " + args + " --format json");
+  EXPECT_EQ(r.code, 0) << args << ": " << r.err;
+  return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json{{"columns", nlohmann::json::array()}, {"rows", nlohmann::json::array()}};
+}
+// Largest |difference| of column `name` between two runs on the same time grid.
+double max_difference(const nlohmann::json& a, const nlohmann::json& b, const std::string& name) {
+  EXPECT_EQ(a["rows"].size(), b["rows"].size());
+  const size_t ca = column(a, name), cb = column(b, name);
+  double d = 0;
+  for (size_t i = 0; i < std::min(a["rows"].size(), b["rows"].size()); ++i)
+    d = std::max(d, std::abs(a["rows"][i][ca].get<double>() - b["rows"][i][cb].get<double>()));
+  return d;
+}
+
+}  // namespace more
+
+// eyesim report: a PDF whose pages are those docs/cli.md lists — page 1 (patient, reading, charts,
+// tables) and the last page (muscle parameters that differ), plus one comparison page with
+// --compare; letter paper when asked; the reading on page 1 is the chart's (a right VI palsy
+// reads as a right lateral rectus underaction) and the parameter page names the edited muscle.
+TEST(CliReport, WritesThePagesTheDocsList) {
+  const std::string dir = more::scratch_dir("report");
+  const std::string vi = dir + "/vi.pdf", cmp = dir + "/cmp.pdf", letter = dir + "/letter.pdf";
+  CliRun r = run("report r-vi-palsy --date 2026-01-02 -o " + vi);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << "the PDF goes to -o, nothing to stdout";
+  EXPECT_EQ(file_head(vi, 4), "%PDF");
+  EXPECT_EQ(more::pdf_pages(vi), 2);
+  const std::string text = more::shell("pdftotext '" + vi + "' - 2>/dev/null");
+  EXPECT_NE(text.find("Right lateral rectus underaction"), std::string::npos) << text.substr(0, 800);
+  EXPECT_NE(text.find("Muscle parameters that differ from the healthy reference"), std::string::npos);
+  EXPECT_NE(text.find("LR: innervation gain 50 %"), std::string::npos);
+  EXPECT_NE(more::shell("pdfinfo '" + vi + "'").find("A4"), std::string::npos);
+  r = run("report r-esotropia-plan --compare pre-op,post-op -o " + cmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(more::pdf_pages(cmp), 3);
+  EXPECT_NE(more::shell("pdftotext '" + cmp + "' - 2>/dev/null").find("Comparison: pre-op vs post-op"), std::string::npos);
+  r = run("report normal --paper letter --units deg -o " + letter);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(more::pdf_pages(letter), 2);
+  EXPECT_NE(more::shell("pdfinfo '" + letter + "'").find("letter"), std::string::npos);
+  EXPECT_EQ(more::entries(dir), 3) << "only the three PDFs, no temporary files";
+  std::system(("rm -rf '" + dir + "'").c_str());
+}
+
+// eyesim report refuses bad input with exit 2, naming what is wrong, and writes nothing (not even
+// a temporary file): a bad field in the patient file (its JSON pointer), an unknown scenario in
+// --compare, a missing -o, a bad --paper; an unwritable -o is exit 1 with the path.
+TEST(CliReport, BadInputExitsTwoAndWritesNothing) {
+  const std::string dir = more::scratch_dir("report_bad");
+  const std::string out = dir + "/out.pdf", patient = dir + "/../bad_report_patient_" + std::to_string(getpid()) + ".json";
+  std::ofstream(patient) << R"({"schema": "eyesim.patient/1", "id": "bad", "eyes": {"right": {"surgeries": [{"type": "recession", "muscle": "LR", "mm": 40}]}}})";
+  struct Case {
+    std::string args, message;
+  };
+  for (const Case& c : {Case{"report " + patient + " -o " + out, "/eyes/right/surgeries/0/mm"},
+                        Case{"report r-esotropia-plan --compare pre-op,fantasy -o " + out, "fantasy"},
+                        Case{"report r-esotropia-plan --compare pre-op -o " + out, "--compare"},
+                        Case{"report normal", "-o"}, Case{"report normal --paper a5 -o " + out, "--paper"},
+                        Case{"report no-such-patient -o " + out, "no such example patient"}}) {
+    const CliRun r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args;
+    EXPECT_TRUE(r.out.empty()) << c.args;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(more::entries(dir), 0) << c.args << ": nothing may be written";
+  }
+  std::remove(patient.c_str());
+  const CliRun w = run("report normal -o " + dir + "/missing/sub/dir/x.pdf");
+  EXPECT_EQ(w.code, 1);
+  EXPECT_NE(w.err.find(dir + "/missing/sub/dir/x.pdf"), std::string::npos) << w.err;
+  EXPECT_EQ(more::entries(dir), 0);
+  std::system(("rm -rf '" + dir + "'").c_str());
+}
+
+// hess --overlay draws a second scenario over the chart in the documented style (orange, dashed),
+// absent without it; an overlay needs a chart file, and an unknown scenario is exit 2 with nothing
+// written.
+TEST(CliHess, OverlayDrawsTheSecondScenario) {
+  const std::string dir = more::scratch_dir("overlay");
+  const std::string plain = dir + "/plain.svg", over = dir + "/over.svg";
+  ASSERT_EQ(run("hess r-esotropia-plan --format svg -o " + plain).code, 0);
+  const CliRun r = run("hess r-esotropia-plan --overlay post-op --format svg -o " + over);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string a = more::shell("cat '" + plain + "'"), b = more::shell("cat '" + over + "'");
+  const char* kOrange = "rgb(95%,55%,0%)";  // the overlay colour (reports/src/hess_chart.cpp)
+  EXPECT_EQ(a.find(kOrange), std::string::npos);
+  EXPECT_NE(b.find(kOrange), std::string::npos);
+  EXPECT_EQ(a.find("stroke-dasharray"), std::string::npos);
+  EXPECT_NE(b.find("stroke-dasharray"), std::string::npos);
+  // As many overlay marks as plotted (red) marks: every point of the second scenario is drawn.
+  auto count = [](const std::string& s, const std::string& what) {
+    size_t n = 0;
+    for (size_t i = s.find(what); i != std::string::npos; i = s.find(what, i + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(b, kOrange), count(b, "rgb(85%,10%,10%)"));
+  const CliRun needs_file = run("hess r-esotropia-plan --overlay post-op --json");
+  EXPECT_EQ(needs_file.code, 2);
+  EXPECT_NE(needs_file.err.find("--overlay"), std::string::npos) << needs_file.err;
+  const CliRun unknown = run("hess r-esotropia-plan --overlay fantasy --format svg -o " + dir + "/x.svg");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("fantasy"), std::string::npos) << unknown.err;
+  EXPECT_EQ(more::entries(dir), 2);
+  std::system(("rm -rf '" + dir + "'").c_str());
+}
+
+// metabolic-map --others A: the four other muscles held at A. More co-contraction costs more to
+// hold at every grid point (four more muscles active, Umberger's heat rates rise with activation);
+// the value is echoed; outside [0, 1] it is refused naming --others.
+TEST(CliMetabolicMap, OthersSetsTheCoContractionAndItsCost) {
+  const CliRun lo = run("metabolic-map --grid 3 --others 0.05 --json");
+  const CliRun hi = run("metabolic-map --grid 3 --others 0.3 --json");
+  ASSERT_EQ(lo.code, 0) << lo.err;
+  ASSERT_EQ(hi.code, 0) << hi.err;
+  const auto a = nlohmann::json::parse(lo.out), b = nlohmann::json::parse(hi.out);
+  EXPECT_DOUBLE_EQ(a["others_activation"].get<double>(), 0.05);
+  EXPECT_DOUBLE_EQ(b["others_activation"].get<double>(), 0.3);
+  ASSERT_EQ(a["grid"].size(), 9u);
+  ASSERT_EQ(b["grid"].size(), 9u);
+  constexpr double kMinExtraCostJ = 0.005;  // measured ≥ 0.015 J for 1 s of four muscles at +0.25
+  for (size_t i = 0; i < 9; ++i) {
+    EXPECT_EQ(a["grid"][i]["LR"], b["grid"][i]["LR"]);
+    EXPECT_EQ(a["grid"][i]["MR"], b["grid"][i]["MR"]);
+    EXPECT_GT(b["grid"][i]["energy_J"].get<double>(), a["grid"][i]["energy_J"].get<double>() + kMinExtraCostJ) << i;
+  }
+  for (const char* bad : {"1.5", "-0.1", "abc"}) {
+    const CliRun r = run(std::string("metabolic-map --grid 3 --others ") + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.err.find("--others"), std::string::npos) << r.err;
+  }
+}
+
+// simulate --firing-rate: the seed's protocol — the right LR driven by its motoneuron's rate
+// through eq. 7 (a = (rate − 200 Hz)/400 Hz in [0, 1]), every other muscle at 0.05 — abducts the
+// right eye by 11.0° (13° profile) and 16.7° (22° profile) from the protocol's rest pose while
+// the vertical stays within 0.1° (docs/model.md §Dynamics, measured values).
+TEST(CliSimulate, FiringRateProfilesAbductTheRightEye) {
+  double previous = 0;
+  for (const auto& [file, abduction] : {std::pair{"lr-13deg.csv", 11.0}, std::pair{"lr-22deg.csv", 16.7}}) {
+    SCOPED_TRACE(file);
+    const auto j = more::simulate_json(std::string("--firing-rate ") + EYESIM_SOURCE_DIR + "/data/firing-rates/" + file +
+                                       " --eyes right --rate 100");
+    ASSERT_GT(j["rows"].size(), 10u);
+    const size_t h = more::column(j, "right_h_deg"), v = more::column(j, "right_v_deg");
+    const auto& first = j["rows"].front();
+    const auto& last = j["rows"].back();
+    const double moved = first[h].get<double>() - last[h].get<double>();  // h − = abduction
+    EXPECT_NEAR(moved, abduction, 0.5);
+    EXPECT_GT(moved, previous);
+    previous = moved;
+    EXPECT_LT(std::abs(last[v].get<double>() - first[v].get<double>()), 0.1);
+    const size_t lr = more::column(j, "right_LR_activation");
+    EXPECT_NEAR(first[lr].get<double>(), 0.0, 1e-12);  // 200 Hz: eq. 7 gives 0
+    for (const auto& row : j["rows"]) {
+      EXPECT_GE(row[lr].get<double>(), 0.0);
+      EXPECT_LE(row[lr].get<double>(), 1.0);
+      for (const char* m : {"MR", "SR", "IR", "SO", "IO"})
+        EXPECT_NEAR(row[more::column(j, std::string("right_") + m + "_activation")].get<double>(), 0.05, 1e-9) << m;
+    }
+  }
+  const CliRun missing = run("simulate --firing-rate /nonexistent.csv");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("/nonexistent.csv"), std::string::npos) << missing.err;
+}
+
+// simulate --steps FILE: a step then a ramp. The eyes move towards each target (Hering: the right
+// eye abducts, the left adducts for a rightward target) and, once the last target holds, settle on
+// it: right eye h = −az, left eye h = +az, both v = el, within 1° after 0.6 s of hold.
+TEST(CliSimulate, StepsFileReachesItsLastTarget) {
+  const std::string path = ::testing::TempDir() + "eyesim_steps_" + std::to_string(getpid()) + ".json";
+  std::ofstream(path) << R"([{"t": 0, "az": 0, "el": 0}, {"t": 0.1, "az": 10, "el": 5}, {"t": 0.6, "az": -8, "el": -4, "ramp": true}])";
+  const auto j = more::simulate_json("--steps " + path + " --duration 1.2 --rate 100");
+  std::remove(path.c_str());
+  ASSERT_EQ(j["rows"].size(), 121u);
+  const size_t rh = more::column(j, "right_h_deg"), rv = more::column(j, "right_v_deg");
+  const size_t lh = more::column(j, "left_h_deg"), lv = more::column(j, "left_v_deg");
+  EXPECT_NEAR(j["rows"].front()[rh].get<double>(), 0, 0.01);
+  const auto& early = more::row_at(j, 0.25);  // moving to the right and up
+  EXPECT_LT(early[rh].get<double>(), -1.0);
+  EXPECT_GT(early[lh].get<double>(), 1.0);
+  EXPECT_GT(early[rv].get<double>(), 0.5);
+  const auto& last = j["rows"].back();
+  EXPECT_NEAR(last[rh].get<double>(), 8, 1.0);
+  EXPECT_NEAR(last[lh].get<double>(), -8, 1.0);
+  EXPECT_NEAR(last[rv].get<double>(), -4, 1.0);
+  EXPECT_NEAR(last[lv].get<double>(), -4, 1.0);
+}
+
+// simulate --sequence fig9 (the seed's slow ramps [0,0] → [12,−12] → [−18,−6] → [24,−6] → [0,0],
+// 0.5 s each): ramped position commands without the velocity lead of --pursuit, so the eye trails
+// each ramp by about the plant's time constant × the ramp's speed and reaches a keyframe only
+// where the command holds still: the vertical, −6° from t = 1.0 to 1.5 s, is there within 0.3°
+// at t = 1.5 s. Horizontally the right eye visits the keyframes' sides in order (abducted,
+// adducted, abducted), each extreme within 0.2 s after its keyframe and short of it; no
+// saccade-like speeds (< 120 °/s); back near [0, 0] at 2.5 s.
+TEST(CliSimulate, Fig9FollowsItsRamps) {
+  const auto j = more::simulate_json("--sequence fig9 --eyes right --rate 100");
+  ASSERT_EQ(j["rows"].size(), 251u);
+  const size_t h = more::column(j, "right_h_deg"), v = more::column(j, "right_v_deg"), sp = more::column(j, "right_speed_dps");
+  EXPECT_NEAR(more::row_at(j, 1.5)[v].get<double>(), -6, 0.3);
+  const double keys_az[] = {12, -18, 24};  // keyframes 1..3 at t = 0.5, 1.0, 1.5 s
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k + 1);
+    const double t_key = 0.5 * (k + 1), right_h_target = -keys_az[k];
+    double extreme = 0, t_extreme = 0;
+    for (const auto& row : j["rows"]) {
+      const double t = row[0].get<double>(), x = row[h].get<double>();
+      if (t > t_key - 0.25 && t < t_key + 0.25 && x * right_h_target > extreme * right_h_target) extreme = x, t_extreme = t;
+    }
+    EXPECT_GT(extreme * right_h_target, 0.3 * right_h_target * right_h_target);  // well on the keyframe's side
+    EXPECT_LT(std::abs(extreme), std::abs(right_h_target));                       // short of it: it trails
+    EXPECT_GE(t_extreme, t_key - 1e-9);
+    EXPECT_LE(t_extreme, t_key + 0.2);
+  }
+  for (const auto& row : j["rows"]) EXPECT_LT(row[sp].get<double>(), 120.0);
+  EXPECT_NEAR(j["rows"].back()[h].get<double>(), 0, 1.5);
+  EXPECT_NEAR(j["rows"].back()[v].get<double>(), 0, 1.5);
+}
+
+// simulate --accuracy: a tighter accuracy moves the trajectory less and less (the integrator
+// converges): against ros2 at 1e-8 on a 10° saccade, the default (3e-3) is within 0.05° along the
+// whole trajectory (measured 0.007°) and 1e-4 at least three times closer; an accuracy outside
+// its range is refused naming --accuracy.
+TEST(CliSimulate, AccuracyConverges) {
+  const std::string saccade = "--saccade 10,0 --duration 0.15 --eyes right --rate 1000";
+  const auto reference = more::simulate_json(saccade + " --accuracy 1e-8");
+  const auto deflt = more::simulate_json(saccade);
+  const auto tight = more::simulate_json(saccade + " --accuracy 1e-4");
+  const double e_default = more::max_difference(deflt, reference, "right_h_deg");
+  const double e_tight = more::max_difference(tight, reference, "right_h_deg");
+  EXPECT_LT(e_default, 0.05);
+  EXPECT_LT(e_tight, e_default / 3);
+  EXPECT_LT(more::max_difference(deflt, reference, "right_speed_dps"), 5.0);  // °/s, of a ~340 °/s peak
+  for (const char* bad : {"0", "0.5", "abc"}) {
+    const CliRun r = run(std::string("simulate --hold 0,0 --duration 0.01 --accuracy ") + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.err.find("--accuracy"), std::string::npos) << r.err;
+  }
+}
+
+// simulate --integrator rkm | see2 (and cpodes): Simbody's integrators give the same 10° saccade
+// as the engine's ROS2 — within 0.1° along the trajectory (an eye tracker's resolution) and 2 % of
+// the peak speed (measured: RKM 0.0004°, SEE2 0.02°, CPodes 0.001°).
+TEST(CliSimulate, SimbodyIntegratorsAgreeWithRos2) {
+  const std::string saccade = "--saccade 10,0 --duration 0.15 --eyes right --rate 1000";
+  const auto ros2 = more::simulate_json(saccade + " --accuracy 1e-8");
+  const size_t sp = more::column(ros2, "right_speed_dps");
+  double peak = 0;
+  for (const auto& row : ros2["rows"]) peak = std::max(peak, row[sp].get<double>());
+  EXPECT_GT(peak, 250.0);  // a saccade, not a drift
+  for (const char* integrator : {"rkm", "see2", "cpodes"}) {
+    SCOPED_TRACE(integrator);
+    const auto other = more::simulate_json(saccade + " --integrator " + integrator);
+    EXPECT_LT(more::max_difference(other, ros2, "right_h_deg"), 0.1);
+    EXPECT_LT(more::max_difference(other, ros2, "right_v_deg"), 0.1);
+    EXPECT_LT(more::max_difference(other, ros2, "right_speed_dps"), 0.02 * peak);
+    EXPECT_NEAR(other["rows"].back()[more::column(other, "right_h_deg")].get<double>(), -10, 0.5);
+  }
+}
+
 }  // namespace
