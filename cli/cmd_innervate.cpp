@@ -36,24 +36,7 @@ FickAngles deg3(const FickAngles& q) {
   return {units::rad_to_deg(q.h), units::rad_to_deg(q.v), units::rad_to_deg(q.t)};
 }
 
-}  // namespace
-
-int run_innervate(const Argv& argv) {
-  const Args args(argv, {"--gaze", "--eye", "--torsion", "--objective", "--weights", "--tonic", "--solver", "--model"},
-                  {"--json"});
-  if (args.flag("--help")) {
-    std::fputs(kHelp, stdout);
-    return 0;
-  }
-  if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
-  const auto gaze_text = args.value("--gaze");
-  if (!gaze_text) throw InputError("--gaze", "is required (AZ,EL in degrees, e.g. --gaze 15,-10)");
-  const auto gaze_deg = parse_number_list(*gaze_text, 2, "--gaze");
-  for (double g : gaze_deg)
-    if (std::abs(g) > 60) throw InputError("--gaze", "angles must be within ±60 degrees");
-  const GazeDirection gaze{units::deg_to_rad(gaze_deg[0]), units::deg_to_rad(gaze_deg[1])};
-  const Side side = parse_side_option(args, false);
-
+InnervationOptions parse_law(const Args& args) {
   InnervationOptions opt;
   if (const auto o = args.value("--objective")) {
     const auto obj = objective_from_name(*o);
@@ -69,30 +52,19 @@ int run_innervate(const Argv& argv) {
   }
   if (const auto t = args.value("--tonic")) {
     if (opt.objective != InnervationObjective::Tonic) throw InputError("--tonic", "needs --objective tonic");
-    opt.tonic_level = parse_number_list(*t, 1, "--tonic")[0];
-    if (!(opt.tonic_level >= 0 && opt.tonic_level <= 1)) throw InputError("--tonic", "must be in [0, 1]");
+    opt.tonic_level = parse_number_list(*t, 1, "--tonic")[0];  // its range is the solver's to check
   }
   if (const auto s = args.value("--solver")) {
     if (*s == "auto") opt.solver = InnervationSolver::Auto;
     else if (*s == "active-set") opt.solver = InnervationSolver::ActiveSet;
     else if (*s == "ipopt") opt.solver = InnervationSolver::Ipopt;
     else throw InputError("--solver", "must be auto, active-set or ipopt, got \"" + *s + "\"");
-    if (opt.solver == InnervationSolver::ActiveSet && opt.objective == InnervationObjective::Metabolic)
-      throw InputError("--solver", "active-set handles the quadratic objectives only; use ipopt or auto for metabolic");
   }
-  TorsionRule rule = TorsionRule::Listing;
-  double fixed_t = 0;
-  const std::string torsion = args.value_or("--torsion", "listing");
-  if (torsion == "free") rule = TorsionRule::Free;
-  else if (torsion != "listing") {
-    rule = TorsionRule::Fixed;
-    fixed_t = units::deg_to_rad(parse_number_list(torsion, 1, "--torsion")[0]);
-    if (std::abs(fixed_t) > units::deg_to_rad(30)) throw InputError("--torsion", "must be within ±30 degrees");
-  }
-  const OculomotorModel model = load_model_option(args);
-  const EyeModel& eye = model.eye(side);
+  return opt;
+}
 
-  const InnervationResult r = innervate_gaze(eye, gaze, rule, opt, fixed_t);
+nlohmann::json innervation_json(const OculomotorModel& model, Side side, const std::vector<double>& gaze_deg,
+                                const std::string& torsion, const InnervationOptions& opt, const InnervationResult& r) {
   const GazeDirection achieved = gaze_from_fick(side, r.pose);
   nlohmann::json acts = nlohmann::json::object(), tens = nlohmann::json::object();
   for (Muscle m : kAllMuscles) {
@@ -117,32 +89,73 @@ int run_innervate(const Argv& argv) {
                       {"solver", r.solver},
                       {"solver_status", r.solver_status},
                       {"iterations", r.iterations},
-                      {"solve_us", r.solve_seconds * 1e6}};
+                      {"solve_us", units::s_to_us(r.solve_seconds)}};
   if (r.status == InnervationStatus::Unreachable) {
     j["reach_fraction"] = r.reach_fraction;
     j["has_nearest"] = r.has_nearest;
   }
-  require_finite_json(j);
-  if (args.flag("--json")) {
-    std::printf("%s\n", j.dump(2).c_str());
-  } else {
-    std::printf("eye %s, model %s, objective %s, torsion %s: %s (%s, %s, %d iterations, %.1f us)\n",
-                std::string(side_name(side)).c_str(), model.name.c_str(), std::string(objective_name(opt.objective)).c_str(),
-                torsion.c_str(), std::string(status_name(r.status)).c_str(), r.solver.c_str(), r.solver_status.c_str(),
-                r.iterations, r.solve_seconds * 1e6);
-    std::printf("target (Fick, deg): h %+.3f v %+.3f t %+.3f\n", td.h, td.v, td.t);
-    std::printf("pose   (Fick, deg): h %+.3f v %+.3f t %+.3f   gaze az %+.3f el %+.3f\n", pd.h, pd.v, pd.t,
-                units::rad_to_deg(achieved.az), units::rad_to_deg(achieved.el));
-    if (r.status == InnervationStatus::Unreachable)
-      std::printf("UNREACHABLE: %s (%.1f %% of the way from primary position)\n",
-                  r.has_nearest ? "pose above is the nearest reachable one" : "no reachable pose found",
-                  100 * r.reach_fraction);
-    std::printf("residual %.2e N·m, metabolic rate %.4f W\n\nmuscle  activation  tension_g\n", r.residual,
-                r.metabolic_rate);
-    for (Muscle m : kAllMuscles)
-      std::printf("%-6s  %10.4f  %9.2f\n", std::string(muscle_name(m)).c_str(), r.activations[m],
-                  units::N_to_gf(r.tensions[m]));
+  return j;
+}
+
+void print_innervation(const OculomotorModel& model, Side side, const std::string& torsion, const InnervationOptions& opt,
+                       const InnervationResult& r) {
+  const GazeDirection achieved = gaze_from_fick(side, r.pose);
+  const FickAngles td = deg3(r.target), pd = deg3(r.pose);
+  std::printf("eye %s, model %s, objective %s, torsion %s: %s (%s, %s, %d iterations, %.1f us)\n",
+              std::string(side_name(side)).c_str(), model.name.c_str(), std::string(objective_name(opt.objective)).c_str(),
+              torsion.c_str(), std::string(status_name(r.status)).c_str(), r.solver.c_str(), r.solver_status.c_str(),
+              r.iterations, units::s_to_us(r.solve_seconds));
+  std::printf("target (Fick, deg): h %+.3f v %+.3f t %+.3f\n", td.h, td.v, td.t);
+  std::printf("pose   (Fick, deg): h %+.3f v %+.3f t %+.3f   gaze az %+.3f el %+.3f\n", pd.h, pd.v, pd.t,
+              units::rad_to_deg(achieved.az), units::rad_to_deg(achieved.el));
+  if (r.status == InnervationStatus::Unreachable)
+    std::printf("UNREACHABLE: %s (%.1f %% of the way from primary position)\n",
+                r.has_nearest ? "pose above is the nearest reachable one" : "no reachable pose found",
+                100 * r.reach_fraction);
+  std::printf("residual %.2e N·m, metabolic rate %.4f W\n\nmuscle  activation  tension_g\n", r.residual,
+              r.metabolic_rate);
+  for (Muscle m : kAllMuscles)
+    std::printf("%-6s  %10.4f  %9.2f\n", std::string(muscle_name(m)).c_str(), r.activations[m],
+                units::N_to_gf(r.tensions[m]));
+}
+
+}  // namespace
+
+int run_innervate(const Argv& argv) {
+  const Args args(argv, {"--gaze", "--eye", "--torsion", "--objective", "--weights", "--tonic", "--solver", "--model"},
+                  {"--json"});
+  if (args.flag("--help")) {
+    std::fputs(kHelp, stdout);
+    return 0;
   }
+  if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
+  const auto gaze_text = args.value("--gaze");
+  if (!gaze_text) throw InputError("--gaze", "is required (AZ,EL in degrees, e.g. --gaze 15,-10)");
+  const auto gaze_deg = parse_number_list(*gaze_text, 2, "--gaze");
+  for (double g : gaze_deg)
+    if (std::abs(g) > 60) throw InputError("--gaze", "angles must be within ±60 degrees");
+  const GazeDirection gaze{units::deg_to_rad(gaze_deg[0]), units::deg_to_rad(gaze_deg[1])};
+  const Side side = parse_side_option(args, false);
+
+  const InnervationOptions opt = parse_law(args);
+  TorsionRule rule = TorsionRule::Listing;
+  double fixed_t = 0;
+  const std::string torsion = args.value_or("--torsion", "listing");
+  if (torsion == "free") rule = TorsionRule::Free;
+  else if (torsion != "listing") {
+    rule = TorsionRule::Fixed;
+    fixed_t = units::deg_to_rad(parse_number_list(torsion, 1, "--torsion")[0]);
+    if (std::abs(fixed_t) > units::deg_to_rad(30)) throw InputError("--torsion", "must be within ±30 degrees");
+  }
+  const OculomotorModel model = load_model_option(args);
+  const EyeModel& eye = model.eye(side);
+
+  const InnervationResult r = with_option_names({{"tonic_level", "--tonic"}, {"solver", "--solver"}},
+                                                [&] { return innervate_gaze(eye, gaze, rule, opt, fixed_t); });
+  const nlohmann::json j = innervation_json(model, side, gaze_deg, torsion, opt, r);
+  require_finite_json(j);
+  if (args.flag("--json")) std::printf("%s\n", j.dump(2).c_str());
+  else print_innervation(model, side, torsion, opt, r);
   if (r.status == InnervationStatus::Solved) return 0;
   std::fprintf(stderr, "eyesim innervate: %s: %s\n", std::string(status_name(r.status)).c_str(), r.solver_status.c_str());
   return 1;

@@ -25,7 +25,7 @@ list: the built-in model names.
   --json      machine-readable output on stdout
 )";
 
-nlohmann::json vec_mm(const Vec3& p) { return {p.x() * 1e3, p.y() * 1e3, p.z() * 1e3}; }
+nlohmann::json vec_mm(const Vec3& p) { return {units::m_to_mm(p.x()), units::m_to_mm(p.y()), units::m_to_mm(p.z())}; }
 
 nlohmann::json eye_json(const EyeModel& eye) {
   PerMuscle<MusclePath> paths;
@@ -38,13 +38,13 @@ nlohmann::json eye_json(const EyeModel& eye) {
         {"origin_mm", vec_mm(p.p_OOri)},
         {"pulley_mm", vec_mm(p.p_OPul)},
         {"insertion_mm", vec_mm(p.p_EIns)},
-        {"optimal_fiber_length_mm", p.optimal_fiber_length * 1e3},
-        {"tendon_slack_length_mm", p.tendon_slack_length * 1e3},
+        {"optimal_fiber_length_mm", units::m_to_mm(p.optimal_fiber_length)},
+        {"tendon_slack_length_mm", units::m_to_mm(p.tendon_slack_length)},
         {"max_isometric_force_g", units::N_to_gf(p.max_isometric_force)},
         {"max_contraction_velocity_lopt_per_s", p.max_contraction_velocity},
         {"activation_cap", p.activation_cap},
         {"primary",
-         {{"path_length_mm", paths[m].length * 1e3},
+         {{"path_length_mm", units::m_to_mm(paths[m].length)},
           {"l_norm", passive.norm_fiber_length},
           {"passive_tension_g", units::N_to_gf(passive.tension)},
           {"moment_arm_mm", vec_mm(paths[m].moment_arm_O)},
@@ -52,13 +52,13 @@ nlohmann::json eye_json(const EyeModel& eye) {
           {"arc_of_contact_deg", units::rad_to_deg(paths[m].arc_of_contact)}}}};
   }
   return {{"side", std::string(side_name(eye.side))},
-          {"globe_radius_mm", eye.globe_radius * 1e3},
-          {"globe_mass_g", eye.globe_mass * 1e3},
+          {"globe_radius_mm", units::m_to_mm(eye.globe_radius)},
+          {"globe_mass_g", units::kg_to_g(eye.globe_mass)},
           {"tissue", {{"k_linear_Nm_per_rad", eye.tissue.k_linear},
                       {"k_cubic_Nm_per_rad3", eye.tissue.k_cubic},
                       {"viscosity_Nms_per_rad", eye.tissue.viscosity}}},
-          {"activation_time_constant_ms", eye.activation_time_constant * 1e3},
-          {"deactivation_time_constant_ms", eye.deactivation_time_constant * 1e3},
+          {"activation_time_constant_ms", units::s_to_ms(eye.activation_time_constant)},
+          {"deactivation_time_constant_ms", units::s_to_ms(eye.deactivation_time_constant)},
           {"muscles", muscles}};
 }
 
@@ -110,7 +110,7 @@ int run_model(const Argv& argv) {
   nlohmann::json j = {{"model", model.name},
                       {"description", model.description},
                       {"source", model.source},
-                      {"interpupillary_distance_mm", model.interpupillary_distance * 1e3},
+                      {"interpupillary_distance_mm", units::m_to_mm(model.interpupillary_distance)},
                       {"notes", model.notes},
                       {"eyes", {{"right", eye_json(model.right)}, {"left", eye_json(model.left)}}}};
   require_finite_json(j);
@@ -119,7 +119,7 @@ int run_model(const Argv& argv) {
     return 0;
   }
   std::printf("model %s: %s\nsource: %s\ninterpupillary distance %.1f mm\n", model.name.c_str(),
-              model.description.c_str(), model.source.c_str(), model.interpupillary_distance * 1e3);
+              model.description.c_str(), model.source.c_str(), units::m_to_mm(model.interpupillary_distance));
   // A patient's eyes (e.g. exported and re-imported as .osim) need not be mirror images.
   bool mirrored = model.left.globe_radius == model.right.globe_radius;
   for (Muscle mu : kAllMuscles) {

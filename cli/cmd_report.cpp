@@ -35,9 +35,10 @@ int run_report(const Argv& argv) {
   if (args.positionals().size() != 1) throw InputError("PATIENT", "give exactly one patient file or example id");
   if (!args.value("-o")) throw InputError("-o", "is required (the PDF to write)");
   reports::ReportOptions o;
+  clinical::ReportRequest rq;
   const std::string units = args.value_or("--units", "pd");
   if (units != "pd" && units != "deg") throw InputError("--units", "must be deg or pd");
-  o.pd_units = units == "pd";
+  rq.pd_units = units == "pd";
   const std::string paper = args.value_or("--paper", "a4");
   if (paper != "a4" && paper != "letter") throw InputError("--paper", "must be a4 or letter");
   o.letter = paper == "letter";
@@ -46,15 +47,16 @@ int run_report(const Argv& argv) {
     throw InputError("--date", "must be YYYY-MM-DD");
   if (args.value("--scenario") && args.value("--compare"))
     throw InputError("--compare", "cannot be combined with --scenario");
-  o.scenario = args.value_or("--scenario", "pre-op");
+  rq.scenario = args.value_or("--scenario", "pre-op");
   if (const auto c = args.value("--compare")) {
     const auto comma = c->find(',');
     if (comma == std::string::npos) throw InputError("--compare", "must be PRE,POST (e.g. pre-op,post-op)");
-    o.scenario = c->substr(0, comma);
-    o.compare_with = c->substr(comma + 1);
+    rq.scenario = c->substr(0, comma);
+    rq.compare_with = c->substr(comma + 1);
   }
-  const clinical::Patient patient = clinical::load_patient(args.positionals()[0]);
-  write_file_atomically(*args.value("-o"), reports::render_hess_report(patient, o));
+  rq.patient = clinical::load_patient_input(args.positionals()[0]);
+  const clinical::ReportData data = clinical::run_report_request(rq);
+  write_file_atomically(*args.value("-o"), reports::render_hess_report(data, o));
   return 0;
 }
 

@@ -66,7 +66,7 @@ int run_statics(const Argv& argv) {
     std::printf("\nmuscle  activation  tension_g  length_mm  l/l0    moment_arm_mm (x, y, z)      wraps\n");
     for (Muscle m : kAllMuscles) {
       const MuscleState& s = r.muscles[m];
-      const Vec3 ma = s.path.moment_arm_O * 1e3;
+      const Vec3 ma = units::m_to_mm(1.0) * s.path.moment_arm_O;
       std::printf("%-6s  %10.3f  %9.2f  %9.2f  %5.3f   (%+6.2f, %+6.2f, %+6.2f)   %s\n",
                   std::string(muscle_name(m)).c_str(), s.activation, units::N_to_gf(s.tension.tension),
                   units::m_to_mm(s.path.length), s.tension.norm_fiber_length, ma.x(), ma.y(), ma.z(),

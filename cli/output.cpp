@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "eyesim/engine/errors.hpp"
 #include "eyesim/engine/model_io.hpp"
@@ -90,7 +92,7 @@ Side parse_side_option(const Args& args, bool required) {
 }
 
 nlohmann::json muscle_state_json(const MuscleState& s) {
-  const Vec3 r = s.path.moment_arm_O * 1e3;
+  const Vec3 r = units::m_to_mm(1.0) * s.path.moment_arm_O;
   return {{"activation", s.activation},
           {"tension_g", units::N_to_gf(s.tension.tension)},
           {"tension_N", s.tension.tension},
@@ -142,7 +144,21 @@ void require_finite_json(const nlohmann::json& j, const std::string& path) {
   if (j.is_array())
     for (size_t i = 0; i < j.size(); ++i) require_finite_json(j[i], path + "[" + std::to_string(i) + "]");
 }
-double unsigned_zero(double x, int decimals) { return std::abs(x) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : x; }
+std::string read_text_file(const std::string& path, const std::string& option) {
+  std::ifstream in(path);
+  if (!in) throw InputError(option, "cannot open " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+InputError rename_input_error(const InputError& e, const std::map<std::string, std::string>& fields) {
+  const std::string& w = e.where();
+  const size_t slash = w.find('/');
+  const auto it = fields.find(w.substr(0, slash));
+  if (it == fields.end()) return e;
+  return InputError(slash == std::string::npos ? it->second : it->second + ": " + w.substr(slash), e.reason());
+}
 
 reports::ImageFormat plot_format_for(const std::string& path, const std::string& option) {
   const auto dot = path.rfind('.');

@@ -1,11 +1,13 @@
 #pragma once
 // Conversions shared by the subcommands: parsing activation lists, loading the --model, and the
 // JSON/text forms of engine results in clinical units (mm, g, deg).
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "args.hpp"
+#include "eyesim/clinical/serialize.hpp"
 #include "eyesim/engine/errors.hpp"
 #include "eyesim/engine/eye_model.hpp"
 #include "eyesim/engine/statics.hpp"
@@ -37,8 +39,24 @@ nlohmann::json equilibrium_json(const OculomotorModel& model, Side side, const E
 /// Image format of a --plot FILE from its extension (.svg, .png, .pdf); throws InputError(option).
 reports::ImageFormat plot_format_for(const std::string& path, const std::string& option);
 
-/// x, or +0 if it prints as zero with `decimals` decimals: a table must never show "-0.0".
-double unsigned_zero(double x, int decimals);
+using clinical::unsigned_zero;  // eyesim/clinical/serialize.hpp
+
+/// The whole text of the file at `path`; InputError(option, "cannot open <path>") if unreadable.
+std::string read_text_file(const std::string& path, const std::string& option);
+
+/// `e` with its where() renamed from a request field to the command-line option that set it:
+/// `fields` maps a field ("accuracy") to its option ("--accuracy"); a where() of the form
+/// "<field>/<rest>" becomes "<option>: /<rest>". Unmapped errors come back unchanged.
+InputError rename_input_error(const InputError& e, const std::map<std::string, std::string>& fields);
+/// Calls `f` (a service request); an InputError it throws names the option (rename_input_error).
+template <class F>
+auto with_option_names(const std::map<std::string, std::string>& fields, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw rename_input_error(e, fields);
+  }
+}
 
 /// Rounds to a fixed number of decimals for printing (JSON keeps full precision).
 std::string fixed(double x, int decimals);

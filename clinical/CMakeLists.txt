@@ -8,6 +8,14 @@ add_library(eyesim_clinical
   src/hess.cpp
   src/hess_reading.cpp
   src/validation.cpp
+  src/service/patient_input.cpp
+  src/service/hess_request.cpp
+  src/service/report_request.cpp
+  src/service/simulate_request.cpp
+  src/serialize/format.cpp
+  src/serialize/hess_writers.cpp
+  src/serialize/readers.cpp
+  src/serialize/trajectory_writers.cpp
   ${EMBEDDED_PATIENTS_CPP})
 target_include_directories(eyesim_clinical
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -47,6 +47,7 @@ gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 add_executable(clinical_tests
   unit/clinical/patient_test.cpp
   unit/clinical/osim_export_patient_test.cpp
+  unit/clinical/service_test.cpp
   validation/hess_validation_test.cpp)
 target_include_directories(clinical_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(clinical_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -36,6 +36,14 @@ GazeDirection gaze(const Eigen::Vector2d& v) { return {v[0], v[1]}; }
 
 }  // namespace
 
+const HessPoint* find_inner_point(const HessChart& chart, double az_deg, double el_deg, bool converged_only) {
+  for (const HessPoint& p : chart.points)
+    if (p.field == "inner" && (p.converged || !converged_only) && std::abs(units::rad_to_deg(p.target.az) - az_deg) < 1e-6 &&
+        std::abs(units::rad_to_deg(p.target.el) - el_deg) < 1e-6)
+      return &p;
+  return nullptr;
+}
+
 std::vector<HessTarget> nine_position_targets() {
   std::vector<HessTarget> t;
   for (double el : {15.0, 0.0, -15.0})

@@ -10,13 +10,7 @@ namespace {
 
 using units::rad_to_deg;
 
-const HessPoint* find(const HessChart& c, double az, double el) {
-  for (const auto& p : c.points)
-    if (p.converged && p.field == "inner" && std::abs(rad_to_deg(p.target.az) - az) < 1e-6 &&
-        std::abs(rad_to_deg(p.target.el) - el) < 1e-6)
-      return &p;
-  return nullptr;
-}
+const HessPoint* find(const HessChart& c, double az, double el) { return find_inner_point(c, az, el, true); }
 
 // Field size: horizontal plus vertical extent of the plotted inner ring.
 double field_size(const HessChart& c) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "eyesim/clinical/serialize.hpp"
 #include "eyesim/reports/hess_chart.hpp"
 
 namespace eyesim::reports {
@@ -16,9 +17,7 @@ cairo_status_t append_to_string(void* closure, const unsigned char* data, unsign
 /// points, `draw` called once in points. Throws std::runtime_error if cairo fails.
 std::string render_figure(ImageFormat format, double width_pt, double height_pt, double png_scale,
                           const std::string& pdf_title, const std::function<void(cairo_t*)>& draw);
-/// x with an explicit sign and `decimals` decimals; a value that rounds to zero prints "+0.0", never
-/// the "-0.0" a clinician would read as a deviation.
-std::string signed_fixed(double x, int decimals);
+using clinical::signed_fixed;  // the serializers' number format (eyesim/clinical/serialize.hpp)
 /// Text at (x, y) baseline, DejaVu Sans; align 0 = left, 0.5 = centred, 1 = right.
 void draw_text(cairo_t* cr, double x, double y, const std::string& s, double size, bool bold = false, double align = 0);
 /// The two Hess charts in the box [0, style.width_pt] × [0, style.height_pt] of the current

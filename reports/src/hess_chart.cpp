@@ -19,12 +19,6 @@ cairo_status_t append_to_string(void* closure, const unsigned char* data, unsign
   return CAIRO_STATUS_SUCCESS;
 }
 
-std::string signed_fixed(double x, int decimals) {
-  if (std::abs(x) < 0.5 * std::pow(10.0, -decimals)) x = 0;
-  char b[32];
-  std::snprintf(b, sizeof b, "%+.*f", decimals, x);
-  return b;
-}
 
 namespace {
 
@@ -285,6 +279,19 @@ std::string render_hess_charts(const std::vector<clinical::HessChart>& charts, c
   return render_figure(format, style.width_pt, style.height_pt, style.png_scale,
                        style.title.empty() ? "Hess-Lancaster chart" : style.title,
                        [&](cairo_t* cr) { draw_hess_charts(cr, charts, style); });
+}
+
+std::string render_hess_result(const clinical::HessResult& r, const clinical::Patient& patient, ImageFormat format) {
+  clinical::require_finite_result(r);
+  HessChartStyle style;
+  style.title = patient.name.empty() ? patient.id : patient.name;
+  if (r.scenario != "pre-op") style.title += " (" + r.scenario + ")";
+  style.png_scale = 1.5;
+  style.label = r.scenario;
+  style.measured = measured_points(patient);
+  style.overlay = r.overlay;
+  style.overlay_label = r.overlay_scenario;
+  return render_hess_charts(r.charts, style, format);
 }
 
 }  // namespace eyesim::reports

@@ -136,7 +136,7 @@ std::string render_trajectory_plot(const std::vector<TrajectorySample>& traj, bo
   }
   return render(s, format, [&](cairo_t* cr) {
     std::vector<double> t;
-    for (const auto& x : traj) t.push_back(1e3 * x.time);
+    for (const auto& x : traj) t.push_back(units::s_to_ms(x.time));
     const double top = s.title.empty() ? 20 : 40, gap = 46, lm = 70, w = s.width_pt - lm - 30;
     const double ph = (s.height_pt - top - 3 * gap) / 3;
     const double tmin = t.empty() ? 0 : t.front(), tmax = t.empty() ? 1 : std::max(t.back(), t.front() + 1);
@@ -217,7 +217,7 @@ std::string render_comparison_plot(const std::vector<double>& time_s, const std:
   }
   return render(s, format, [&](cairo_t* cr) {
     std::vector<double> t;
-    for (double x : time_s) t.push_back(1e3 * x);
+    for (double x : time_s) t.push_back(units::s_to_ms(x));
     const double top = s.title.empty() ? 20 : 40, gap = 46, lm = 70, w = s.width_pt - lm - 30;
     const double n = static_cast<double>(panels.size());
     const double ph = (s.height_pt - top - n * gap) / n;

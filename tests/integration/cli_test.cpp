@@ -751,3 +751,37 @@ TEST_P(ExportBadInput, ExitsTwoAndNamesTheArgument) {
 }
 
 }  // namespace
+
+// simulate's range errors print their bounds as numbers (they printed "[0.000000, 0]" for the
+// accuracy), and the engine's own precondition reaches the user as exit 2 naming the option.
+TEST(CliService, SimulateRangeMessagesPrintTheBounds) {
+  const CliRun acc = run("simulate --hold 0,0 --duration 0.01 --accuracy 0.5");
+  EXPECT_EQ(acc.code, 2);
+  EXPECT_TRUE(acc.out.empty());
+  EXPECT_NE(acc.err.find("--accuracy: must be in [1e-09, 0.01], got 0.5"), std::string::npos) << acc.err;
+  const CliRun rate = run("simulate --hold 0,0 --rate 0");
+  EXPECT_NE(rate.err.find("--rate: must be in [1, 20000], got 0"), std::string::npos) << rate.err;
+}
+
+// --steps refuses what it used to ignore: an unknown key and a "ramp" that is not a boolean,
+// naming the file and the JSON path.
+TEST(CliService, SimulateStepsRejectsUnknownKeysAndNonBooleanRamp) {
+  const std::string path = ::testing::TempDir() + "steps_" + std::to_string(getpid()) + ".json";
+  auto write = [&](const char* text) {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs(text, f);
+    std::fclose(f);
+  };
+  write(R"([{"t": 0, "az": 0, "el": 0, "ramp": "yes"}])");
+  const CliRun ramp = run("simulate --steps " + path);
+  EXPECT_EQ(ramp.code, 2);
+  EXPECT_NE(ramp.err.find("--steps " + path + ": /0/ramp: must be true or false"), std::string::npos) << ramp.err;
+  write(R"([{"t": 0, "az": 0, "el": 0}, {"t": 0.1, "az": 5, "el": 0, "speed": 3}])");
+  const CliRun unknown = run("simulate --steps " + path);
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("--steps " + path + ": /1/speed: unknown key"), std::string::npos) << unknown.err;
+  write(R"([{"t": 0, "az": 0, "el": 0}, {"t": 0.05, "az": 5, "el": 0, "ramp": true}])");
+  const CliRun ok = run("simulate --steps " + path + " --duration 0.06 --rate 100");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  std::remove(path.c_str());
+}

@@ -78,9 +78,23 @@ FickAngles settle_with_elastic_tendons(const EyeModel& eye, const MuscleActivati
 }
 }  // namespace
 
+void check_simulation_options(const EyeModel& right, const EyeModel& left, const SimulationOptions& options) {
+  if (options.accuracy) require_in_range(*options.accuracy, kMinAccuracy, kMaxAccuracy, "accuracy");
+  if (options.max_step) require_in_range(*options.max_step, 1e-9, 1, "max_step");
+  if (options.integrator == IntegratorKind::Rosenbrock) return;
+  for (const EyeModel* eye : {&right, &left})
+    if ((eye == &right ? options.simulate_right : options.simulate_left) && has_elastic_tendon(*eye))
+      throw InputError("integrator", "the model has elastic tendons, which only ros2 simulates (the Simbody plant has no "
+                                     "fibre states)");
+  if (options.prescribed_activations)
+    throw InputError("prescribed_activations", "prescribed activations need the ros2 integrator (Simbody's plant "
+                                               "integrates them)");
+}
+
 Simulation::Simulation(const EyeModel& right, const EyeModel& left, ExcitationFunction excitation,
                        const SimulationOptions& options)
     : impl_(std::make_unique<Impl>()) {
+  check_simulation_options(right, left, options);
   Impl& im = *impl_;
   im.right = right;
   im.left = left;
@@ -99,9 +113,6 @@ Simulation::Simulation(const EyeModel& right, const EyeModel& left, ExcitationFu
     else if (has_elastic_tendon(*eye)) q_start.push_back(settle_with_elastic_tendons(*eye, u0));
     else q_start.push_back(solve_equilibrium(*eye, u0).pose);
   }
-  for (const EyeModel* eye : im.eyes)
-    if (has_elastic_tendon(*eye) && options.integrator != IntegratorKind::Rosenbrock)
-      throw std::invalid_argument("elastic tendons need the ros2 integrator (the Simbody plant has no fibre states)");
   Impl* self = &im;
   const bool damped = options.damped, frozen = options.frozen_activations;
   std::vector<MuscleActivations> a_start;
@@ -110,8 +121,6 @@ Simulation::Simulation(const EyeModel& right, const EyeModel& left, ExcitationFu
     const std::optional<MuscleActivations>& given = right_eye ? options.initial_activation_right : options.initial_activation_left;
     a_start.push_back(given && !options.prescribed_activations ? *given : (right_eye ? ur : ul));
   }
-  if (options.prescribed_activations && options.integrator != IntegratorKind::Rosenbrock)
-    throw std::invalid_argument("prescribed activations need the ros2 integrator (Simbody's plant integrates them)");
   if (options.integrator == IntegratorKind::Rosenbrock) {
     detail::RosenbrockSetup rs;
     rs.eyes = im.eyes;

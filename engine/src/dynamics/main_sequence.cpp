@@ -12,8 +12,7 @@
 namespace eyesim {
 
 std::vector<SaccadeMetrics> compute_main_sequence(const OculomotorModel& model, const std::vector<double>& amplitudes_deg) {
-  InnervationOptions law;
-  law.objective = InnervationObjective::Tonic;
+  const InnervationOptions law = clinic_innervation_law();
   std::vector<SaccadeMetrics> out;
   for (double a : amplitudes_deg) {
     if (!(a > 0 && a <= 40)) throw InputError("amplitude_deg", "must be in (0, 40] degrees");

@@ -77,6 +77,16 @@ using detail::Vec6;
 // Fick angle of the target).
 constexpr double kNearestTolerance = 0.01 * 3.14159265358979323846 / 180.0;
 
+}  // namespace
+
+InnervationOptions clinic_innervation_law() {
+  InnervationOptions o;
+  o.objective = InnervationObjective::Tonic;
+  return o;
+}
+
+namespace {
+
 void check_options(const InnervationOptions& o) {
   for (Muscle m : kAllMuscles)
     if (!(o.weights[m] > 0 && std::isfinite(o.weights[m])))

@@ -29,11 +29,7 @@ std::vector<HessTarget> default_hess_targets();
 std::vector<HessTarget> nine_position_targets();
 
 struct HessOptions {
-  InnervationOptions innervation = [] {
-    InnervationOptions o;
-    o.objective = InnervationObjective::Tonic;  // physiological law (DESIGN.md §3, docs/model.md)
-    return o;
-  }();
+  InnervationOptions innervation = clinic_innervation_law();  // physiological law (DESIGN.md §3)
   double tolerance = 1e-6;  ///< on the fixing eye's gaze error [rad] in step (A)
   int max_iterations = 40;
 };
@@ -61,6 +57,10 @@ struct HessChart {
   Side plotted = Side::Left;
   std::vector<HessPoint> points;
 };
+
+/// The first inner-field point of `chart` at target (az_deg, el_deg) [deg] (to 1e-6°), only among
+/// converged points if `converged_only`; nullptr if there is none. Closed form.
+const HessPoint* find_inner_point(const HessChart& chart, double az_deg, double el_deg, bool converged_only);
 
 /// Charts for the fixing eyes given (both by default). Non-convergence is reported per point,
 /// never thrown. Cost: ~0.1–0.3 ms per point.

@@ -87,9 +87,19 @@ struct SimulationOptions {
   std::optional<MuscleActivations> initial_activation_right, initial_activation_left;
   /// The excitation function gives the activations themselves: no activation dynamics (OpenSim's
   /// "prescribed activations", the mechanics alone). ROS2 only: Simbody's plant carries the
-  /// activations as states, so Simulation throws std::invalid_argument with another integrator.
+  /// activations as states (check_simulation_options).
   bool prescribed_activations = false;
 };
+
+/// The integrator accuracies Simulation accepts (SimulationOptions::accuracy).
+inline constexpr double kMinAccuracy = 1e-9, kMaxAccuracy = 1e-2;
+
+/// The preconditions of Simulation on its options, for callers that want them checked before any
+/// other work (Simulation's constructor checks them too). Throws InputError naming the field:
+/// "accuracy" outside [kMinAccuracy, kMaxAccuracy]; "max_step" outside [1e-9, 1] s; "integrator" when a
+/// simulated eye has an elastic tendon and the integrator is not ROS2; "prescribed_activations"
+/// with an integrator other than ROS2.
+void check_simulation_options(const EyeModel& right, const EyeModel& left, const SimulationOptions& options);
 
 /// One eye at one instant.
 struct EyeSample {
@@ -106,7 +116,8 @@ struct TrajectorySample {
 };
 
 /// A running binocular simulation: create it (the plant starts settled at the equilibrium of the
-/// excitations at t = 0: activations = excitations, velocities 0), then advance and read. Each
+/// excitations at t = 0: activations = excitations, velocities 0), then advance and read. The
+/// constructor throws InputError for bad options (check_simulation_options). Each
 /// eye has its own model, so a patient's eye can move beside a healthy one. Not thread-safe
 /// itself; separate Simulations share nothing.
 class Simulation {

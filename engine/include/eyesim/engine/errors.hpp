@@ -1,6 +1,7 @@
 #pragma once
 /// Errors that travel with the call (STYLE.md §5): bad user input throws InputError naming where
 /// the input was wrong; a solver that does not converge returns a status instead.
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -40,5 +41,17 @@ class NonFiniteError : public std::runtime_error {
 
 /// Throws NonFiniteError naming `quantity` if `x` is NaN or infinite; returns x otherwise.
 double require_finite(double x, const char* quantity);
+
+/// Throws InputError(where, "must be in [lo, hi], got x") — numbers in %g, so 1e-9 prints as
+/// 1e-09, not 0.000000 — unless lo <= x <= hi (NaN is out of range); returns x otherwise.
+inline double require_in_range(double x, double lo, double hi, const std::string& where) {
+  if (x >= lo && x <= hi) return x;
+  const auto g = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
+  throw InputError(where, "must be in [" + g(lo) + ", " + g(hi) + "], got " + g(x));
+}
 
 }  // namespace eyesim

@@ -82,12 +82,24 @@ struct InnervationResult {
   bool solved() const { return status == InnervationStatus::Solved; }
 };
 
+/// The clinic's innervation law (DESIGN.md §3, docs/model.md §Innervation): the Tonic objective,
+/// effort measured about a0 = 0.1 (co-contraction: ~11 g per horizontal rectus in primary position),
+/// solved by the active-set QP. Every clinical use — the Hess procedure, a patient's primary command,
+/// the dynamics' gaze commands and saccades, the main sequence — takes it from here; 2-D gaze targets
+/// use it with Listing torsion.
+InnervationOptions clinic_innervation_law();
+
 /// Minimum-effort innervation of `eye` at the fixed pose `target` (Fick angles, rad).
 /// Unreachable targets: status Unreachable, and (if options.find_nearest_if_unreachable) the
 /// nearest reachable pose along the straight path in Fick angles from primary position to the
 /// target — the most eccentric reachable point of the movement towards it — with its innervation
-/// (bisection to 0.01°). Throws InputError for bad options (non-positive weight, tonic level
-/// outside [0, 1]). Thread-safe: each thread keeps its own IpoptApplication.
+/// (bisection to 0.01°). Throws InputError for bad options, naming the field ("weights.LR",
+/// "tonic_level", "tolerance", "solver" for ActiveSet with the metabolic objective).
+/// Threads: safe to call from many threads at once (reads only `eye` and `options`). The ActiveSet
+/// solver runs fully in parallel; Ipopt solves (the metabolic objective, or solver = Ipopt) are
+/// serialised by one process-wide mutex — Debian's Ipopt links the sequential MUMPS, whose global
+/// Fortran state crashes under concurrent solves — so concurrent Ipopt calls wait for each other
+/// (each thread still keeps its own IpoptApplication).
 InnervationResult min_effort_innervation(const EyeModel& eye, const FickAngles& target,
                                          const InnervationOptions& options = {});
 inline InnervationResult min_effort_innervation(const OculomotorModel& model, Side side, const FickAngles& target,

@@ -18,6 +18,7 @@ constexpr double g_to_kg(double g) { return g * 1e-3; }
 constexpr double kg_to_g(double kg) { return kg * 1e3; }
 constexpr double ms_to_s(double ms) { return ms * 1e-3; }
 constexpr double s_to_ms(double s) { return s * 1e3; }
+constexpr double s_to_us(double s) { return s * 1e6; }
 constexpr double deg_to_rad(double deg) { return deg * kPi / 180.0; }
 constexpr double rad_to_deg(double rad) { return rad * 180.0 / kPi; }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eyesim/clinical/hess.hpp"
+#include "eyesim/clinical/service_hess.hpp"
 
 namespace eyesim::reports {
 
@@ -45,6 +46,12 @@ struct Point2 {
 };
 Point2 hess_chart_position(const std::vector<clinical::HessChart>& charts, const HessChartStyle& style, int panel,
                            double az_deg, double el_deg);
+
+/// The charts of a Hess request (clinical::run_hess_request) as `hess --format` draws them: titled
+/// with the patient's name (and scenario), the patient's measured points in green, the overlay
+/// scenario's charts if the request had one; PNG at 1.5 px per point. Throws NonFiniteError for a
+/// non-finite point, std::runtime_error if cairo fails.
+std::string render_hess_result(const clinical::HessResult& result, const clinical::Patient& patient, ImageFormat format);
 
 /// The charts as an image in `format` (bytes). Throws std::runtime_error if cairo fails.
 std::string render_hess_charts(const std::vector<clinical::HessChart>& charts, const HessChartStyle& style,

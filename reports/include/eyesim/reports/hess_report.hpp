@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "eyesim/clinical/hess.hpp"
+#include "eyesim/clinical/service_report.hpp"
 #include "eyesim/reports/hess_chart.hpp"
 
 namespace eyesim::reports {
@@ -28,8 +29,13 @@ struct ReportChartPlacement {
   HessChartStyle chart_style;
 };
 
-/// Computes the charts it needs and returns the PDF bytes; fills `placement` if given. Throws
-/// InputError for an unknown scenario, std::runtime_error if cairo fails.
+/// Draws the assembled report (clinical::run_report_request) as PDF bytes: its scenario, comparison
+/// and unit are the data's; of `options` only `letter` and `date` are used. Fills `placement` if
+/// given. Throws NonFiniteError for a non-finite point, std::runtime_error if cairo fails.
+std::string render_hess_report(const clinical::ReportData& data, const ReportOptions& options,
+                               ReportChartPlacement* placement = nullptr);
+/// The same for a patient: run_report_request with options' scenario, compare_with and pd_units,
+/// then drawn. Throws InputError for an unknown scenario, std::runtime_error if cairo fails.
 std::string render_hess_report(const clinical::Patient& patient, const ReportOptions& options,
                                ReportChartPlacement* placement = nullptr);
 

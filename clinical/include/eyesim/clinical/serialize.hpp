@@ -1,0 +1,52 @@
+#pragma once
+/// The shared writers (and readers) of the service layer's results: one function per output format,
+/// used by every caller — the CLI prints what they return, the server sends it. Clinical units on
+/// the outside (deg, PD, g, mm), SI in the structs. Formats are documented in docs/cli.md; the
+/// `hess --json` shape is DESIGN.md §5. Every writer refuses to write a NaN or an infinity
+/// (NonFiniteError naming where it was): nothing non-finite reaches a user.
+#include <string>
+#include <vector>
+
+#include "eyesim/clinical/service_hess.hpp"
+#include "eyesim/clinical/service_simulate.hpp"
+
+namespace eyesim::clinical {
+
+/// x with an explicit sign and `decimals` decimals; a value that rounds to zero prints "+0.0"
+/// (never the "-0.0" a clinician would read as a deviation).
+std::string signed_fixed(double x, int decimals);
+/// x, or +0 if it prints as zero with `decimals` decimals (a table must never show "-0.0").
+double unsigned_zero(double x, int decimals);
+
+/// Throws NonFiniteError if a converged point of `result` (charts or overlay) has a NaN or infinite
+/// angle: what every writer and drawing of a Hess result checks first.
+void require_finite_result(const HessResult& result);
+
+/// `eyesim hess --json`: {"patient", "model", "scenario", "innervation_law", "charts": [{"fixing",
+/// "plotted", "points": [...], "squint_table": 3×3 of cells or null}]}, pretty-printed with an
+/// indent of 2 and a final newline. Angles in degrees, hd_pd/vd_pd in prism dioptres.
+std::string write_hess_json(const HessResult& result);
+/// The text form: per chart the squint-angle table (in result.pd_units), then every point.
+std::string write_hess_text(const HessResult& result);
+
+/// Reads a JSON array of Hess targets [{"az": deg, "el": deg[, "field": name]}, ...] (`source`
+/// names the text in messages, e.g. "--targets FILE"). Throws InputError("<source>: /<i>", ...) for
+/// a malformed entry, an unknown key or a target beyond ±45° (check_hess_target).
+std::vector<HessTarget> parse_hess_targets_json(const std::string& text, const std::string& source);
+/// Reads a JSON array of gaze keyframes [{"t": s, "az": deg, "el": deg[, "ramp": bool]}, ...].
+/// Throws InputError("<source>: /<i>[/<key>]", ...) for a malformed entry, an unknown key, a
+/// "ramp" that is not true or false, or a gaze beyond ±40° (check_simulation_gaze).
+std::vector<GazeKeyframe> parse_gaze_keyframes_json(const std::string& text, const std::string& source);
+
+/// Output formats of a trajectory.
+enum class TrajectoryFormat { Csv, Json, Sto };
+/// The trajectory's columns in eyesim's names: time_s, then per simulated eye <eye>_h_deg, _v_deg,
+/// _t_deg, _speed_dps, <eye>_<M>_activation, <eye>_<M>_tension_g, <eye>_metabolic_W.
+std::vector<std::string> trajectory_columns(const SimulateResult& result);
+/// The trajectory as text: CSV (header of trajectory_columns, numbers in %.9g); JSON {"model",
+/// "columns", "rows"} on one line; or an OpenSim storage file (write_storage) — with OpenSim's
+/// state names (<joint>/<coordinate>/value and /speed in rad, <muscle>/activation; inDegrees=no)
+/// when the model came from a .osim file, else eyesim's columns in degrees ("time" first).
+std::string write_trajectory(const SimulateResult& result, TrajectoryFormat format);
+
+}  // namespace eyesim::clinical

@@ -1,0 +1,46 @@
+#pragma once
+/// The clinical service layer (DESIGN.md §1, docs/clinical.md §Service layer): one function per user
+/// request, returning plain structs with no output format inside. cli/ and web/ only parse their
+/// input into a request, call the function, and write the result with the shared serializers
+/// (eyesim/clinical/serialize.hpp; drawings in eyesim/reports/).
+///
+///   request                          function                 header
+///   Hess charts, squint tables,      run_hess_request         service_hess.hpp
+///     reading
+///   the clinical report              run_report_request       service_report.hpp
+///   simulate a patient or a model    run_simulate_request     service_simulate.hpp
+///   render (eye views, anatomy,      (next: service_render.hpp, a RenderRequest → RenderResult
+///     patient-sees)                   of images as bytes, the same pattern)
+///
+/// Conventions of every request: angles in the structs are SI (rad, head frame, DESIGN.md §2);
+/// bad input throws InputError whose where() is the request field ("scenario", "targets/3",
+/// "accuracy") or the patient file's JSON pointer; a computation that does not converge is
+/// reported in the result, never thrown. Each function reads only its request: safe to call from
+/// many threads at once on different requests.
+#include <string>
+#include <vector>
+
+#include "eyesim/clinical/patient.hpp"
+#include "eyesim/engine/innervation.hpp"
+
+namespace eyesim::clinical {
+
+/// A parsed patient and the warnings its loader raised (clinically unusual but possible values,
+/// e.g. a recession beyond Harcourt's limit). Requests carry it so that a result can pass the
+/// warnings on to the user.
+struct PatientInput {
+  Patient patient;
+  std::vector<std::string> warnings;
+};
+
+/// load_patient (a file, or an example id) with its warnings. Throws InputError as load_patient.
+PatientInput load_patient_input(const std::string& name_or_path);
+/// parse_patient_json (an unsaved patient, e.g. an HTTP body) with its warnings. Throws InputError
+/// naming the JSON pointer of the first bad field.
+PatientInput parse_patient_input(const std::string& json_text);
+
+/// The innervation law in words, for outputs: "tonic (a0 = 0.1), Listing torsion" for the clinic's
+/// law (clinic_innervation_law()); other objectives by name.
+std::string describe_innervation_law(const InnervationOptions& law);
+
+}  // namespace eyesim::clinical

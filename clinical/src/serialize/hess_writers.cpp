@@ -1,0 +1,149 @@
+// The Hess result as JSON (DESIGN.md §5, docs/cli.md) and as the text table.
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "eyesim/clinical/serialize.hpp"
+#include "eyesim/engine/units.hpp"
+#include "json_finite.hpp"
+
+namespace eyesim::clinical {
+namespace {
+
+using nlohmann::json;
+using units::rad_to_deg;
+
+json deviation_json(double hd, double vd, double torsion) {
+  return {{"hd", rad_to_deg(hd)},           {"vd", rad_to_deg(vd)},          {"torsion", rad_to_deg(torsion)},
+          {"hd_pd", units::rad_to_pd(hd)}, {"vd_pd", units::rad_to_pd(vd)}};
+}
+json eye_json(const EyePosition& e) {
+  return {{"az", rad_to_deg(e.gaze.az)}, {"el", rad_to_deg(e.gaze.el)}, {"torsion", rad_to_deg(e.torsion)}};
+}
+
+json point_json(const HessPoint& p) {
+  json jp = {{"field", p.field},
+             {"target", {{"az", rad_to_deg(p.target.az)}, {"el", rad_to_deg(p.target.el)}}},
+             {"reachable", p.reachable},
+             {"converged", p.converged}};
+  if (!p.converged) {
+    jp["message"] = p.message;
+    return jp;
+  }
+  jp["intended"] = {{"az", rad_to_deg(p.intended.az)}, {"el", rad_to_deg(p.intended.el)}};
+  jp["fixing_eye"] = eye_json(p.fixing_eye);
+  jp["following_eye"] = eye_json(p.following_eye);
+  jp["deviation"] = deviation_json(p.hd, p.vd, p.torsion);
+  if (!p.reachable) jp["fixation_error_deg"] = rad_to_deg(p.fixation_error);
+  return jp;
+}
+
+// Null where a position was not charted or did not converge.
+json squint_table_json(const SquintTable& t) {
+  json table = json::array();
+  for (size_t r = 0; r < 3; ++r) {
+    json row = json::array();
+    for (size_t k = 0; k < 3; ++k) {
+      const auto& c = t[r][k];
+      json cell = nullptr;
+      if (c && c->converged) {
+        cell = deviation_json(c->hd, c->vd, c->torsion);
+        cell["az"] = kSquintTableAzimuthsDeg[k];
+        cell["el"] = kSquintTableElevationsDeg[r];
+        cell["reachable"] = c->reachable;
+      }
+      row.push_back(cell);
+    }
+    table.push_back(row);
+  }
+  return table;
+}
+
+std::string printf_string(const char* format, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, format, args...);
+  return buf;
+}
+
+void append_table_text(std::string& out, const HessChart& ch, const SquintTable& table, bool pd) {
+  auto in_units = [pd](double rad) { return pd ? units::rad_to_pd(rad) : rad_to_deg(rad); };
+  out += printf_string("\n%s eye plotted, %s eye fixing — squint-angle table, patient's view (patient's right on the right):\n",
+                       ch.plotted == Side::Right ? "Right" : "Left", ch.fixing == Side::Right ? "right" : "left");
+  for (size_t r = 0; r < 3; ++r) {
+    std::string line;
+    for (size_t k = 0; k < 3; ++k) {
+      const auto& c = table[r][k];
+      std::string cell = "          (no point)          ";
+      if (c && !c->converged) cell = printf_string("%-30s", "  not converged");
+      else if (c)
+        cell = printf_string("HD %+6.1f VD %+6.1f T %+5.1f%s", unsigned_zero(in_units(c->hd), 1),
+                             unsigned_zero(in_units(c->vd), 1), unsigned_zero(rad_to_deg(c->torsion), 1),
+                             c->reachable ? " " : "*");
+      line += "  " + cell;
+    }
+    out += printf_string("  el %+3.0f%s\n", kSquintTableElevationsDeg[r], line.c_str());
+  }
+  out += "  (columns az -15, 0, +15; * = the fixing eye could not reach the target)\n";
+  out += "  all points: field  target(az,el)   following eye(az,el,torsion)   HD      VD      T\n";
+  for (const auto& p : ch.points) {
+    if (!p.converged) {
+      out += printf_string("    %-6s (%+5.1f,%+5.1f)  not converged: %s\n", p.field.c_str(), rad_to_deg(p.target.az),
+                           rad_to_deg(p.target.el), p.message.c_str());
+      continue;
+    }
+    const std::string short_by =
+        p.reachable ? "" : "  (fixing eye short by " + printf_string("%.2f", rad_to_deg(p.fixation_error)) + " deg)";
+    out += printf_string("    %-6s (%+5.1f,%+5.1f)  (%+6.2f,%+6.2f,%+6.2f)        %+6.2f  %+6.2f  %+5.2f%s\n",
+                         p.field.c_str(), unsigned_zero(rad_to_deg(p.target.az), 1),
+                         unsigned_zero(rad_to_deg(p.target.el), 1), unsigned_zero(rad_to_deg(p.following_eye.gaze.az), 2),
+                         unsigned_zero(rad_to_deg(p.following_eye.gaze.el), 2),
+                         unsigned_zero(rad_to_deg(p.following_eye.torsion), 2), unsigned_zero(in_units(p.hd), 2),
+                         unsigned_zero(in_units(p.vd), 2), unsigned_zero(rad_to_deg(p.torsion), 2), short_by.c_str());
+  }
+}
+
+}  // namespace
+
+std::string write_hess_json(const HessResult& r) {
+  json charts = json::array();
+  for (size_t i = 0; i < r.charts.size(); ++i) {
+    const HessChart& ch = r.charts[i];
+    json points = json::array();
+    for (const HessPoint& p : ch.points) points.push_back(point_json(p));
+    charts.push_back({{"fixing", std::string(side_name(ch.fixing))},
+                      {"plotted", std::string(side_name(ch.plotted))},
+                      {"points", points},
+                      {"squint_table", squint_table_json(r.squint_tables[i])}});
+  }
+  const json doc = {{"patient", r.patient_id},
+                    {"model", r.model_name},
+                    {"scenario", r.scenario},
+                    {"innervation_law", r.innervation_law},
+                    {"charts", charts}};
+  detail::require_finite_json(doc);
+  return doc.dump(2) + "\n";
+}
+
+void require_finite_result(const HessResult& r) {
+  for (const auto* set : {&r.charts, &r.overlay})
+    for (const HessChart& ch : *set)
+      for (const HessPoint& p : ch.points)
+        if (p.converged)
+          for (double x : {p.hd, p.vd, p.torsion, p.fixation_error, p.intended.az, p.intended.el, p.fixing_eye.gaze.az,
+                           p.fixing_eye.gaze.el, p.fixing_eye.torsion, p.following_eye.gaze.az, p.following_eye.gaze.el,
+                           p.following_eye.torsion})
+            require_finite(x, "Hess point");
+}
+
+std::string write_hess_text(const HessResult& r) {
+  require_finite_result(r);
+  std::string out = printf_string("Hess-Lancaster: patient %s (%s), scenario %s, model %s\n", r.patient_id.c_str(),
+                                  r.patient_name.c_str(), r.scenario.c_str(), r.model_name.c_str());
+  out += printf_string(
+      "deviations in %s; HD + eso, VD + = plotted eye lower (R fixing) / higher (L fixing), torsion + incyclo\n",
+      r.pd_units ? "prism dioptres" : "degrees");
+  for (size_t i = 0; i < r.charts.size(); ++i) append_table_text(out, r.charts[i], r.squint_tables[i], r.pd_units);
+  return out;
+}
+
+}  // namespace eyesim::clinical

@@ -1,0 +1,57 @@
+#include <cmath>
+
+#include "eyesim/clinical/service_hess.hpp"
+#include "eyesim/engine/errors.hpp"
+#include "eyesim/engine/units.hpp"
+
+namespace eyesim::clinical {
+
+void check_hess_target(const HessTarget& t, const std::string& where) {
+  const double limit = units::deg_to_rad(kMaxHessTargetDeg);
+  if (!(std::abs(t.target.az) <= limit && std::abs(t.target.el) <= limit))
+    throw InputError(where, "targets must be within ±45 degrees");
+}
+
+SquintTable compute_squint_table(const HessChart& chart) {
+  SquintTable table;
+  for (size_t r = 0; r < 3; ++r)
+    for (size_t k = 0; k < 3; ++k) {
+      const HessPoint* p = find_inner_point(chart, kSquintTableAzimuthsDeg[k], kSquintTableElevationsDeg[r], false);
+      if (!p) continue;
+      table[r][k] = SquintCell{p->target, p->converged, p->hd, p->vd, p->torsion, p->reachable};
+    }
+  return table;
+}
+
+HessResult run_hess_request(const HessRequest& rq) {
+  for (size_t i = 0; i < rq.targets.size(); ++i) check_hess_target(rq.targets[i], "targets/" + std::to_string(i));
+  const std::vector<HessTarget> targets = rq.targets.empty() ? default_hess_targets() : rq.targets;
+  const Patient& patient = rq.patient.patient;
+  const PatientEyes eyes = build_patient_eyes(patient, rq.scenario);
+
+  HessResult out;
+  out.patient_id = patient.id;
+  out.patient_name = patient.name;
+  out.model_name = eyes.base.name;
+  out.scenario = eyes.scenario;
+  out.innervation_law = describe_innervation_law(rq.options.innervation);
+  out.pd_units = rq.pd_units;
+  out.warnings = rq.patient.warnings;
+  out.charts = compute_hess(eyes, targets, rq.fixing, rq.options);
+  bool fixing_right = false, fixing_left = false;
+  for (const HessChart& c : out.charts) {
+    out.squint_tables.push_back(compute_squint_table(c));
+    (c.fixing == Side::Right ? fixing_right : fixing_left) = true;
+    for (const HessPoint& p : c.points)
+      if (!p.converged) out.failures.push_back({c.fixing, p.target, p.message});
+  }
+  if (fixing_right && fixing_left) out.reading = read_hess(out.charts, rq.pd_units);
+  if (rq.overlay_scenario) {
+    const PatientEyes other = build_patient_eyes(patient, *rq.overlay_scenario);
+    out.overlay = compute_hess(other, targets, rq.fixing, rq.options);
+    out.overlay_scenario = other.scenario;
+  }
+  return out;
+}
+
+}  // namespace eyesim::clinical
