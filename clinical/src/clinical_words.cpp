@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "eyesim/clinical/serialize.hpp"
+#include "eyesim/engine/units.hpp"
+
 namespace eyesim::clinical {
 namespace {
 
@@ -53,6 +56,35 @@ std::string describe_surgery(const Surgery& s) {
       return muscle_words(s.muscle) + " Faden (posterior fixation) " + mm(s.mm) + " behind the insertion";
     default: return muscle_words(s.muscle) + " " + std::string(surgery_type_name(s.type)) + " " + mm(s.mm);
   }
+}
+
+std::vector<std::string> describe_parameter_changes(const PatientEye& e) {
+  using units::m_to_mm;
+  std::vector<std::string> out;
+  for (Muscle m : kAllMuscles) {
+    const MuscleParameters &p = e.model.muscles[m], &r = e.reference.muscles[m];
+    const std::string name = std::string(muscle_name(m)) + ": ";
+    auto add = [&](const std::string& what) { out.push_back(name + what); };
+    if (e.innervation.gain[m] != 1) add("innervation gain " + pct(e.innervation.gain[m]));
+    if (e.innervation.phasic_gain[m] != 1) add("phasic (version) gain " + pct(e.innervation.phasic_gain[m]));
+    if (p.activation_cap != r.activation_cap) add("maximum activation " + pct(p.activation_cap));
+    if (p.passive_force_scale != r.passive_force_scale) add("passive stiffness x" + signed_fixed(p.passive_force_scale, 2).substr(1));
+    if (p.active_force_scale != r.active_force_scale) add("contractile force x" + signed_fixed(p.active_force_scale, 2).substr(1));
+    if (p.max_isometric_force != r.max_isometric_force)
+      add("maximum force " + signed_fixed(units::N_to_gf(p.max_isometric_force), 1).substr(1) + " g");
+    if ((p.p_EIns - r.p_EIns).norm() > 1e-7) add("insertion moved " + mm(m_to_mm((p.p_EIns - r.p_EIns).norm())));
+    if ((p.p_OPul - r.p_OPul).norm() > 1e-7) add("pulley moved " + mm(m_to_mm((p.p_OPul - r.p_OPul).norm())));
+    if (std::abs(p.tendon_slack_length - r.tendon_slack_length) > 1e-7)
+      add("tendon " + signed_fixed(m_to_mm(p.tendon_slack_length - r.tendon_slack_length), 1) + " mm");
+    if (std::abs(p.optimal_fiber_length - r.optimal_fiber_length) > 1e-7)
+      add("fibre length " + signed_fixed(m_to_mm(p.optimal_fiber_length - r.optimal_fiber_length), 1) + " mm");
+    for (Muscle j : kAllMuscles) {
+      const double w = e.innervation.routing(static_cast<int>(m), static_cast<int>(j));
+      if (m != j && w != 0) add("co-innervated by the " + std::string(muscle_name(j)) + " command (" + pct(w) + ")");
+      if (m == j && w != 1) add("own command routed at " + pct(w));
+    }
+  }
+  return out;
 }
 
 }  // namespace eyesim::clinical

@@ -1,7 +1,5 @@
 #include "eyesim/reports/hess_report.hpp"
 
-#include "eyesim/clinical/clinical_words.hpp"
-
 #include <cairo-pdf.h>
 #include <cairo.h>
 
@@ -19,13 +17,6 @@ namespace eyesim::reports {
 namespace {
 
 using units::rad_to_deg;
-
-std::string pct(double x) { return std::to_string(static_cast<int>(std::lround(100 * x))) + " %"; }
-std::string mm(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f mm", x);
-  return b;
-}
 
 std::string fmt(double x, int decimals) { return clinical::signed_fixed(x, decimals); }
 
@@ -91,18 +82,6 @@ void wrap(cairo_t* cr, double x, double& y, const std::string& text, double size
   flush();
 }
 
-}  // namespace
-
-std::vector<std::string> describe_eye(const clinical::EyeSpec& eye, const std::vector<clinical::Surgery>& planned) {
-  std::vector<std::string> out;
-  for (const auto& d : eye.disorders) out.push_back(clinical::describe_disorder(d));
-  for (const auto& s : eye.surgeries) out.push_back("surgery: " + clinical::describe_surgery(s));
-  for (const auto& s : planned) out.push_back("planned: " + clinical::describe_surgery(s));
-  return out;
-}
-
-namespace {
-
 struct Page {
   double W, H, M;
 };
@@ -122,7 +101,7 @@ double draw_first_page(cairo_t* cr, const Page& pg, const clinical::ReportData& 
   draw_text(cr, M, y, "Date: " + date + "    Model: " + h.model_name + "    Scenario: " + h.scenario, 10);
   y += 18;
   for (Side side : {Side::Right, Side::Left}) {
-    const auto words = describe_eye(patient.eye(side), clinical::scenario_surgeries(patient, h.scenario, side));
+    const auto& words = d.eye_descriptions[side == Side::Right ? 0 : 1];
     std::string line = std::string(side == Side::Right ? "Right eye: " : "Left eye: ");
     if (words.empty()) line += "no disorder or surgery";
     for (size_t i = 0; i < words.size(); ++i) line += (i ? "; " : "") + words[i];

@@ -33,8 +33,11 @@ struct ReportData {
   std::optional<HessResult> comparison;  ///< the same for compare_with
   /// Inner-field targets converged in both, in chart order (empty without a comparison).
   std::vector<GazeChange> change_per_gaze;
+  /// Per eye (0 right, 1 left): its disorders, surgeries ("surgery: ...") and the scenario's planned
+  /// surgeries ("planned: ...") in clinical words (describe_disorder, describe_surgery).
+  std::array<std::vector<std::string>, 2> eye_descriptions;
   /// Per eye (0 right, 1 left): the muscle parameters and innervation that differ from the healthy
-  /// reference, in clinical words ("LR: innervation gain 50 %", "MR: insertion moved 5.0 mm").
+  /// reference, in clinical words (describe_parameter_changes in clinical_words.hpp).
   std::array<std::vector<std::string>, 2> parameter_changes;
 };
 
@@ -42,8 +45,5 @@ struct ReportData {
 /// and assembles the report's contents. Throws InputError for an unknown scenario ("--scenario")
 /// or an edit that cannot be applied (its JSON pointer). Cost: two or four Hess charts (~10 ms).
 ReportData run_report_request(const ReportRequest& request);
-
-/// The differences of one eye from its healthy reference (ReportData::parameter_changes).
-std::vector<std::string> describe_parameter_changes(const PatientEye& eye);
 
 }  // namespace eyesim::clinical

@@ -39,7 +39,4 @@ std::string render_hess_report(const clinical::ReportData& data, const ReportOpt
 std::string render_hess_report(const clinical::Patient& patient, const ReportOptions& options,
                                ReportChartPlacement* placement = nullptr);
 
-/// The disorders and surgeries of one eye in clinical words, e.g. "VI nerve palsy, 50 %".
-std::vector<std::string> describe_eye(const clinical::EyeSpec& eye, const std::vector<clinical::Surgery>& planned);
-
 }  // namespace eyesim::reports
