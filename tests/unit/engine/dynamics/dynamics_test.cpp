@@ -297,7 +297,7 @@ TEST(Dynamics, PrescribedActivationsReproduceTheRunTheyCameFrom) {
   EXPECT_GT(std::abs(run.back().right.pose.h - run.front().right.pose.h), deg(5));
   EXPECT_LT(worst, deg(0.05));
   o.integrator = IntegratorKind::CPodes;
-  EXPECT_THROW(Simulation(test::default_model().right, test::default_model().left, activations, o), std::invalid_argument);
+  EXPECT_THROW(Simulation(test::default_model().right, test::default_model().left, activations, o), InputError);  // check_simulation_options: exit 2, not 1
 }
 
 // Elastic tendons (ROS2 only): the eye starts at rest where fibre, tendon and tissue balance (no
@@ -345,7 +345,7 @@ TEST(Dynamics, ElasticTendonsStartAtRestAndTendToTheRigidLimit) {
   SimulationOptions simbody = o;
   simbody.integrator = IntegratorKind::CPodes;
   const EyeModel elastic = with_elastic_tendons(rigid_r, 0.049, 0.1);
-  EXPECT_THROW(Simulation(elastic, rigid_l, u, simbody), std::invalid_argument);
+  EXPECT_THROW(Simulation(elastic, rigid_l, u, simbody), InputError);
   SimulationOptions undamped = o;
   undamped.damped = false;
   EXPECT_THROW(simulate(elastic, rigid_l, u, 0.02, 100, undamped), std::invalid_argument);
