@@ -17,11 +17,7 @@ const OculomotorModel& model() {
   return m;
 }
 
-InnervationOptions law() {
-  InnervationOptions o;
-  o.objective = InnervationObjective::Tonic;
-  return o;
-}
+InnervationOptions law() { return clinic_innervation_law(); }
 
 void BM_BinocularSaccade250ms(benchmark::State& state) {
   // The 10° saccade's pulse, solved once for both eyes (solve_pulses; not part of the timing).

@@ -49,6 +49,7 @@ add_executable(clinical_tests
   unit/clinical/patient_test.cpp
   unit/clinical/model_gate_test.cpp
   unit/clinical/osim_export_patient_test.cpp
+  unit/clinical/service_test.cpp
   validation/hess_validation_test.cpp
   validation/validation_table_test.cpp
   unit/clinical/muscle_edits_test.cpp

@@ -292,9 +292,7 @@ PatientEye build_eye(const OculomotorModel& base, const Patient& p, Side side, c
   // The gate to the solvers: every invariant holds (checked above, edit by edit), derived data built.
   finalize_eye_model(out.model);
   // u0: the reference eye's command in primary position under the clinic's innervation law.
-  InnervationOptions tonic;
-  tonic.objective = InnervationObjective::Tonic;
-  const InnervationResult primary = min_effort_innervation(out.reference, FickAngles{}, tonic);
+  const InnervationResult primary = min_effort_innervation(out.reference, FickAngles{}, clinic_innervation_law());
   out.innervation.primary_command = primary.activations;
   return out;
 }

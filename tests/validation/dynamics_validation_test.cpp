@@ -48,8 +48,7 @@ TEST(DynamicsValidation, FiringRateSaccadesAreHorizontal) {
 
 // Vergence: fixating a near target straight ahead, each eye adducts by atan(IPD/2 / d).
 TEST(DynamicsValidation, NearFixationConverges) {
-  InnervationOptions law;
-  law.objective = InnervationObjective::Tonic;
+  const InnervationOptions law = clinic_innervation_law();
   const double d = 0.3;
   const ExcitationFunction u =
       make_gaze_sequence(model().right, model().left, {{0, {0, 0}, false, d}}, law, 0.005, model().interpupillary_distance);

@@ -79,8 +79,7 @@ void add_innervation_rows(const OculomotorModel& model, std::vector<ValidationRo
   // Collins 1975: horizontal recti carry roughly 8-20 g in primary position, 8-12 g about 15°
   // out of their field. With the tonic law (effort about a0 = 0.1) and with pure Σa².
   const EyeModel& eye = model.right;
-  InnervationOptions tonic;
-  tonic.objective = InnervationObjective::Tonic;
+  const InnervationOptions tonic = clinic_innervation_law();
   auto tension_g = [&](double az_deg, Muscle m, const InnervationOptions& o) {
     const InnervationResult r = innervate_gaze(eye, GazeDirection{deg_to_rad(az_deg), 0}, TorsionRule::Listing, o);
     return r.solved() ? units::N_to_gf(r.tensions[m]) : std::numeric_limits<double>::quiet_NaN();
@@ -181,8 +180,7 @@ void add_plant_time_constant_row(const OculomotorModel& model, std::vector<Valid
 double compute_plant_time_constant(const OculomotorModel& model) {
   using units::deg_to_rad;
   constexpr double kStepTime = 0.005;  // s: the innervation steps back to primary here
-  InnervationOptions law;
-  law.objective = InnervationObjective::Tonic;
+  const InnervationOptions law = clinic_innervation_law();
   const ExcitationFunction u = make_gaze_sequence(model.right, model.left,
                                                   {{0, {deg_to_rad(20), 0}, false}, {kStepTime, {0, 0}, false}}, law);
   SimulationOptions o;
