@@ -82,7 +82,8 @@ int run_hess(const Argv& argv) {
   rq.scenario = args.value_or("--scenario", "pre-op");
   rq.overlay_scenario = args.value("--overlay");
 
-  const clinical::HessResult result = clinical::run_hess_request(rq);
+  const clinical::HessResult result =
+      with_option_names({{"overlay_scenario", "--overlay"}}, [&] { return clinical::run_hess_request(rq); });
   for (const auto& w : result.warnings) std::fprintf(stderr, "eyesim hess: warning: %s\n", w.c_str());
   for (const auto& f : result.failures)
     std::fprintf(stderr, "eyesim hess: %s eye fixing, target (%.1f, %.1f): %s\n", std::string(side_name(f.fixing)).c_str(),

@@ -55,7 +55,8 @@ int run_report(const Argv& argv) {
     rq.compare_with = c->substr(comma + 1);
   }
   rq.patient = clinical::load_patient_input(args.positionals()[0]);
-  const clinical::ReportData data = clinical::run_report_request(rq);
+  const clinical::ReportData data =
+      with_option_names({{"compare_with", "--compare"}}, [&] { return clinical::run_report_request(rq); });
   write_file_atomically(*args.value("-o"), reports::render_hess_report(data, o));
   return 0;
 }

@@ -889,7 +889,7 @@ TEST(CliReport, BadInputExitsTwoAndWritesNothing) {
     std::string args, message;
   };
   for (const Case& c : {Case{"report " + patient + " -o " + out, "/eyes/right/surgeries/0/mm"},
-                        Case{"report r-esotropia-plan --compare pre-op,fantasy -o " + out, "fantasy"},
+                        Case{"report r-esotropia-plan --compare pre-op,fantasy -o " + out, "--compare: patient r-esotropia-plan has no scenario \"fantasy\""},
                         Case{"report r-esotropia-plan --compare pre-op -o " + out, "--compare"},
                         Case{"report normal", "-o"}, Case{"report normal --paper a5 -o " + out, "--paper"},
                         Case{"report no-such-patient -o " + out, "no such example patient"}}) {
@@ -934,7 +934,8 @@ TEST(CliHess, OverlayDrawsTheSecondScenario) {
   EXPECT_NE(needs_file.err.find("--overlay"), std::string::npos) << needs_file.err;
   const CliRun unknown = run("hess r-esotropia-plan --overlay fantasy --format svg -o " + dir + "/x.svg");
   EXPECT_EQ(unknown.code, 2);
-  EXPECT_NE(unknown.err.find("fantasy"), std::string::npos) << unknown.err;
+  EXPECT_NE(unknown.err.find("--overlay: patient r-esotropia-plan has no scenario \"fantasy\""), std::string::npos)
+      << unknown.err;
   EXPECT_EQ(more::entries(dir), 2);
   std::system(("rm -rf '" + dir + "'").c_str());
 }
@@ -1091,6 +1092,56 @@ TEST(CliSimulate, SimbodyIntegratorsAgreeWithRos2) {
     EXPECT_LT(more::max_difference(other, ros2, "right_speed_dps"), 0.02 * peak);
     EXPECT_NEAR(other["rows"].back()[more::column(other, "right_h_deg")].get<double>(), -10, 0.5);
   }
+}
+
+// The issue's patient: the LR pulley moved into the globe. `hess` charted it and `export osim`
+// wrote a model that eyesim's own importer refused, both exit 0. Now both refuse it at the edit's
+// JSON path (exit 2) and write nothing.
+TEST(CliModelGate, AnEditThatBreaksTheModelIsBadInputEverywhere) {
+  const std::string path = ::testing::TempDir() + "pulley_inside_" + std::to_string(getpid()) + ".json";
+  const std::string out = ::testing::TempDir() + "pulley_inside_" + std::to_string(getpid()) + ".osim";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(R"({"schema": "eyesim.patient/1", "id": "p", "eyes": {"right": {"muscles": {"LR": {"pulley_shift_mm": [-5, 5, 0]}}}}})", f);
+  std::fclose(f);
+  for (const std::string& cmd : {"hess " + path, "hess " + path + " --json", "report " + path + " -o " + out,
+                                 "export osim --patient " + path + " -o " + out,
+                                 "simulate --patient " + path + " --saccade 10,0"}) {
+    const CliRun r = run(cmd);
+    EXPECT_EQ(r.code, 2) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find("/eyes/right/muscles/LR/pulley_shift_mm"), std::string::npos) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find("inside the globe"), std::string::npos) << cmd << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << cmd;
+    EXPECT_EQ(std::fopen(out.c_str(), "r"), nullptr) << cmd << ": nothing may be written";
+  }
+  std::remove(path.c_str());
+}
+
+// A 12 mm MR Faden (the standard clinical amount): the old model left the MR tendon slack at
+// -4.2 mm (`export osim` wrote it) and charted a -44 PD deviation. Now the export is physical and
+// primary position stays within a few PD.
+TEST(CliModelGate, ClinicalFadenExportsAPhysicalModel) {
+  const std::string path = ::testing::TempDir() + "faden_" + std::to_string(getpid()) + ".json";
+  const std::string out = ::testing::TempDir() + "faden_" + std::to_string(getpid()) + ".osim";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(R"({"schema": "eyesim.patient/1", "id": "f", "eyes": {"right": {"surgeries": [{"type": "faden", "muscle": "MR", "mm": 12}]}}})", f);
+  std::fclose(f);
+  const CliRun e = run("export osim --patient " + path + " -o " + out);
+  ASSERT_EQ(e.code, 0) << e.err;
+  std::ifstream in(out);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string xml = ss.str();
+  for (size_t at = xml.find("<tendon_slack_length>"); at != std::string::npos; at = xml.find("<tendon_slack_length>", at + 1))
+    EXPECT_GE(std::stod(xml.substr(at + 21)), 0) << xml.substr(at, 60);
+  EXPECT_EQ(run("model show --model " + out).code, 0) << "eyesim imports what it exported";
+  const CliRun h = run("hess " + path + " --json --units pd");
+  ASSERT_EQ(h.code, 0) << h.err;
+  const auto j = nlohmann::json::parse(h.out);
+  for (const auto& chart : j["charts"])
+    for (const auto& p : chart["points"])
+      if (p["target"]["az"] == 0 && p["target"]["el"] == 0) EXPECT_LT(std::abs(p["deviation"]["hd_pd"].get<double>()), 3);
+  std::remove(path.c_str());
+  std::remove(out.c_str());
 }
 
 }  // namespace

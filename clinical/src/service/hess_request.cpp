@@ -47,7 +47,7 @@ HessResult run_hess_request(const HessRequest& rq) {
   }
   if (fixing_right && fixing_left) out.reading = read_hess(out.charts, rq.pd_units);
   if (rq.overlay_scenario) {
-    const PatientEyes other = build_patient_eyes(patient, *rq.overlay_scenario);
+    const PatientEyes other = build_scenario_eyes(patient, *rq.overlay_scenario, "overlay_scenario");
     out.overlay = compute_hess(other, targets, rq.fixing, rq.options);
     out.overlay_scenario = other.scenario;
   }

@@ -16,6 +16,15 @@ PatientInput parse_patient_input(const std::string& json_text) {
   return in;
 }
 
+PatientEyes build_scenario_eyes(const Patient& patient, const std::string& scenario, const std::string& field) {
+  try {
+    return build_patient_eyes(patient, scenario);
+  } catch (const InputError& e) {
+    if (e.where() == "--scenario") throw InputError(field, e.reason());
+    throw;
+  }
+}
+
 std::string describe_innervation_law(const InnervationOptions& law) {
   if (law.objective != InnervationObjective::Tonic) return std::string(objective_name(law.objective)) + ", Listing torsion";
   char b[64];

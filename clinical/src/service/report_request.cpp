@@ -27,7 +27,12 @@ ReportData run_report_request(const ReportRequest& rq) {
   }
   if (!rq.compare_with) return out;
   hr.scenario = *rq.compare_with;
-  out.comparison = run_hess_request(hr);
+  try {
+    out.comparison = run_hess_request(hr);
+  } catch (const InputError& e) {  // an unknown scenario is the comparison's, not the report's
+    if (e.where() == "--scenario") throw InputError("compare_with", e.reason());
+    throw;
+  }
   auto in_unit = [&](double rad) { return rq.pd_units ? units::rad_to_pd(rad) : units::rad_to_deg(rad); };
   const HessChart &before = out.hess.charts[1], &after = out.comparison->charts[1];  // left eye fixing
   for (size_t i = 0; i < before.points.size() && i < after.points.size(); ++i) {

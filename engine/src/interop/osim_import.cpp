@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "eyesim/engine/finalize.hpp"
 #include "eyesim/engine/muscle_path.hpp"
 #include "eyesim/engine/units.hpp"
 #include "osim_expression.hpp"
@@ -26,9 +27,6 @@ namespace {
 
 using namespace osim;  // the XML toolkit and the expression parser (osim_xml.hpp, osim_expression.hpp)
 
-// Insertions this close inside the wrap sphere are rounding and are moved onto it, as in the JSON
-// loader (model_io.cpp).
-constexpr double kInsertionProjectionTolerance = 0.05e-3;  // m
 // Axis directions, zero offsets and equal coefficients are compared to this relative precision:
 // the files print 17 significant digits, so anything larger is a real difference.
 constexpr double kExactTolerance = 1e-9;
@@ -770,18 +768,10 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
       p.p_EIns = osim_to_eyesim_axes(m.points.back().p);
       if (m.points.size() == 2)
         out.warnings.push_back(path_of(m.node) + ": two path points; the pulley is the origin (a straight path to the globe)");
-      const Node where = m.node.child("GeometryPath");
-      if (!(p.p_OPul.norm() > R))
-        fail(m.points[m.points.size() - 2].node, "pulley inside the " + fmt(R * 1e3) + " mm globe");
-      {  // closest approach of the straight origin-pulley segment to the centre
-        const Vec3 d = p.p_OPul - p.p_OOri;
-        const double t = d.squaredNorm() > 0 ? std::clamp(-p.p_OOri.dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-        if ((p.p_OOri + t * d).norm() <= R)
-          fail(where, "the origin-pulley segment passes through the globe; eyesim wraps only the pulley-insertion segment");
-      }
+      // A loader adjustment, not an invariant: an insertion a rounding's width inside the wrap
+      // sphere is projected onto it (finalize_eye_model below refuses any still inside).
       const double b = p.p_EIns.norm();
-      if (b < R - kInsertionProjectionTolerance) fail(m.points.back().node, "insertion inside the globe");
-      if (b < R) {
+      if (b < R && b >= R - kInsertionRoundingTolerance) {
         p.p_EIns *= R / b;
         model.notes.push_back(label + std::string(muscle_name(mu)) + " insertion was " + fmt((R - b) * 1e3) +
                               " mm inside the wrap sphere; projected onto it");
@@ -833,6 +823,21 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
       model.notes.push_back(label + "no orbital tissue in the file: the globe is held by its muscles alone");
     }
     e.metabolics = MetabolicParameters{};
+    // The one gate to the solvers (finalize.hpp); a broken invariant is reported at the file's node
+    // that holds the offending value (the path point for geometry, else the muscle).
+    try {
+      finalize_eye_model(e);
+    } catch (const ModelInvariantError& x) {
+      const ModelIssue& i = x.issue();
+      if (!i.muscle) fail(body.node, i.problem);
+      const ReadMuscle& m = *g.main[*i.muscle];
+      switch (i.field) {
+        case ModelField::Origin: fail(m.points.front().node, i.problem);
+        case ModelField::Pulley: fail(m.points[m.points.size() - 2].node, i.problem);
+        case ModelField::Insertion: fail(m.points.back().node, i.problem);
+        default: fail(m.node, i.problem);
+      }
+    }
     return e;
   };
 
@@ -915,8 +920,6 @@ OsimImport parse_osim_model(std::string_view xml, const std::string& source) {
 
   // Both eyes: the file's two muscled eyes, or the canonical right eye and its mirror image
   // (DESIGN.md §2).
-  update_path_constants(right);
-  update_path_constants(left);
   model.right = right;
   model.left = left;
   if (both)

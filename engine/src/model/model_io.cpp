@@ -19,9 +19,6 @@ namespace {
 using detail::JsonObject;
 using nlohmann::json;
 
-// Insertions this close inside the globe are taken as rounding in the published table and moved
-// radially onto the surface (the seed's LR insertion is 11.994 mm from the centre of a 12 mm globe).
-constexpr double kInsertionProjectionTolerance = 0.05e-3;  // m
 
 void read_active_fl(const JsonObject& o, ActiveForceLengthParams& p) {
   o.allow_only({"min_norm_active_fiber_length", "transition_norm_fiber_length",
@@ -222,7 +219,7 @@ OculomotorModel parse_model_json(std::string_view text, const std::string& sourc
     // A loader adjustment, not an invariant: insertions a rounding's width inside the globe are
     // projected onto it (finalize_eye_model then refuses any that are still inside).
     const double b = m.p_EIns.norm();
-    if (b < R && b >= R - kInsertionProjectionTolerance) {
+    if (b < R && b >= R - kInsertionRoundingTolerance) {
       m.p_EIns *= R / b;
       model.notes.push_back(name + " insertion was " + fmt_mm(R - b) +
                             " inside the globe (rounding in the table); projected onto the surface");

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "eyesim/clinical/patient.hpp"
+#include "eyesim/clinical/patient_eyes.hpp"
 #include "eyesim/engine/innervation.hpp"
 
 namespace eyesim::clinical {
@@ -38,6 +39,10 @@ PatientInput load_patient_input(const std::string& name_or_path);
 /// parse_patient_json (an unsaved patient, e.g. an HTTP body) with its warnings. Throws InputError
 /// naming the JSON pointer of the first bad field.
 PatientInput parse_patient_input(const std::string& json_text);
+
+/// build_patient_eyes for a second scenario a request asks for (an overlay, a comparison): an
+/// unknown scenario is an InputError at `field` (e.g. "overlay_scenario"), not at "--scenario".
+PatientEyes build_scenario_eyes(const Patient& patient, const std::string& scenario, const std::string& field);
 
 /// The innervation law in words, for outputs: "tonic (a0 = 0.1), Listing torsion" for the clinic's
 /// law (clinic_innervation_law()); other objectives by name.

@@ -13,6 +13,11 @@
 
 namespace eyesim {
 
+/// Loaders (model JSON, .osim) project an insertion this close inside the globe onto its surface:
+/// rounding in a published table (the seed's LR insertion is 11.994 mm from the centre of a 12 mm
+/// globe), not an anatomical claim. Farther inside is refused by finalize_eye_model.
+inline constexpr double kInsertionRoundingTolerance = 0.05e-3;  // m
+
 /// Which input of a model an invariant is about, so that a caller can name its own field for it
 /// (a model file's "muscles.LR.pulley_mm", a patient's "/eyes/right/muscles/LR/pulley_shift_mm").
 enum class ModelField {

@@ -308,5 +308,17 @@ TEST(OsimImport, UnsupportedElementsAreNamedErrors) {
   EXPECT_EQ(import_error("<OpenSimDocument><Model name=\"x\"><BodySet>"), "test.osim:1 | not valid XML: Start-end tags mismatch");
 }
 
+
+// The importer ends at the model's one gate (finalize_eye_model): a tendon longer than the whole
+// muscle path leaves the fibre no length, and is refused at the muscle's node. Before the gate the
+// file imported and every solver read the force–length curves at a negative fibre length.
+TEST(OsimImport, ModelInvariantsAreCheckedAtTheGate) {
+  const std::string v4 = slurp(kV4);
+  const std::string e = import_error(replace_once(v4, "<tendon_slack_length>0.0083999999999999995</tendon_slack_length>",
+                                                  "<tendon_slack_length>0.09</tendon_slack_length>"));
+  EXPECT_NE(e.find("r_Lateral_Rectus"), std::string::npos) << e;
+  EXPECT_NE(e.find("longer than the whole muscle path"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace eyesim
