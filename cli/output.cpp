@@ -135,15 +135,6 @@ std::string fixed(double x, int decimals) {
 }  // namespace eyesim::cli
 
 namespace eyesim::cli {
-void require_finite_json(const nlohmann::json& j, const std::string& path) {
-  if (j.is_number_float() && !std::isfinite(j.get<double>()))
-    throw NonFiniteError("non-finite value at " + (path.empty() ? std::string("(top)") : path));
-  if (j.is_object())
-    for (auto it = j.begin(); it != j.end(); ++it)
-      require_finite_json(it.value(), path.empty() ? it.key() : path + "." + it.key());
-  if (j.is_array())
-    for (size_t i = 0; i < j.size(); ++i) require_finite_json(j[i], path + "[" + std::to_string(i) + "]");
-}
 std::string read_text_file(const std::string& path, const std::string& option) {
   std::ifstream in(path);
   if (!in) throw InputError(option, "cannot open " + path);

@@ -8,6 +8,7 @@
 
 #include "args.hpp"
 #include "eyesim/clinical/serialize.hpp"
+#include "eyesim/engine/detail/json_finite.hpp"
 #include "eyesim/engine/errors.hpp"
 #include "eyesim/engine/eye_model.hpp"
 #include "eyesim/engine/statics.hpp"
@@ -64,7 +65,6 @@ std::string fixed(double x, int decimals);
 }  // namespace eyesim::cli
 
 namespace eyesim::cli {
-/// Throws NonFiniteError naming the JSON path of the first NaN/inf number in `j` (nothing that is
-/// not finite may be printed as a result).
-void require_finite_json(const nlohmann::json& j, const std::string& path = "");
+/// Nothing that is not finite may be printed as a result (engine/detail/json_finite.hpp).
+using eyesim::detail::require_finite_json;
 }  // namespace eyesim::cli

@@ -5,7 +5,7 @@
 
 #include "eyesim/clinical/serialize.hpp"
 #include "eyesim/engine/units.hpp"
-#include "json_finite.hpp"
+#include "eyesim/engine/detail/json_finite.hpp"
 
 namespace eyesim::clinical {
 namespace {
@@ -120,7 +120,7 @@ std::string write_hess_json(const HessResult& r) {
                     {"scenario", r.scenario},
                     {"innervation_law", r.innervation_law},
                     {"charts", charts}};
-  detail::require_finite_json(doc);
+  eyesim::detail::require_finite_json(doc);
   return doc.dump(2) + "\n";
 }
 

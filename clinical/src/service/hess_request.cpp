@@ -25,10 +25,12 @@ SquintTable compute_squint_table(const HessChart& chart) {
 
 HessResult run_hess_request(const HessRequest& rq) {
   for (size_t i = 0; i < rq.targets.size(); ++i) check_hess_target(rq.targets[i], "targets/" + std::to_string(i));
+  return chart_patient_eyes(build_patient_eyes(rq.patient.patient, rq.scenario), rq);
+}
+
+HessResult chart_patient_eyes(const PatientEyes& eyes, const HessRequest& rq) {
   const std::vector<HessTarget> targets = rq.targets.empty() ? default_hess_targets() : rq.targets;
   const Patient& patient = rq.patient.patient;
-  const PatientEyes eyes = build_patient_eyes(patient, rq.scenario);
-
   HessResult out;
   out.patient_id = patient.id;
   out.patient_name = patient.name;

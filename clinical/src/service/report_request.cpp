@@ -14,8 +14,8 @@ ReportData run_report_request(const ReportRequest& rq) {
   hr.patient = rq.patient;
   hr.scenario = rq.scenario;
   hr.pd_units = rq.pd_units;
-  out.hess = run_hess_request(hr);
   const PatientEyes eyes = build_patient_eyes(out.patient, rq.scenario);
+  out.hess = chart_patient_eyes(eyes, hr);
   for (Side side : {Side::Right, Side::Left}) {
     const size_t i = side == Side::Right ? 0 : 1;
     out.parameter_changes[i] = describe_parameter_changes(eyes.eye(side));

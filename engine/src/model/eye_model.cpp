@@ -14,6 +14,11 @@ void build_muscle_curves(MuscleParameters& m) {
   m.curves.passive_force_length = make_passive_force_length_curve(m.passive_force_length);
   m.curves.force_velocity = make_force_velocity_curve(m.force_velocity);
   m.curves.tendon_force_length = make_tendon_force_length_curve(m.tendon_force_length);
+  m.curves.built = true;
+  m.curves.built_active_force_length = m.active_force_length;
+  m.curves.built_passive_force_length = m.passive_force_length;
+  m.curves.built_force_velocity = m.force_velocity;
+  m.curves.built_tendon_force_length = m.tendon_force_length;
 }
 
 EyeModel mirror_eye_model(const EyeModel& right) {

@@ -136,8 +136,16 @@ std::optional<ModelIssue> find_model_issue(const EyeModel& eye) {
 void finalize_eye_model(EyeModel& eye) {
   if (auto i = find_model_issue(eye)) throw ModelInvariantError(*i);
   PerMuscle<MuscleCurves> curves;
+  PerMuscle<bool> rebuild{};
   for (Muscle mu : kAllMuscles) {
-    MuscleParameters m = eye.muscles[mu];
+    const MuscleParameters& p = eye.muscles[mu];
+    const MuscleCurves& c = p.curves;
+    rebuild[mu] = !(c.built && c.built_active_force_length == p.active_force_length &&
+                    c.built_passive_force_length == p.passive_force_length &&
+                    c.built_force_velocity == p.force_velocity &&
+                    c.built_tendon_force_length == p.tendon_force_length);
+    if (!rebuild[mu]) continue;
+    MuscleParameters m = p;
     try {
       build_muscle_curves(m);
     } catch (const std::invalid_argument& e) {
@@ -145,7 +153,8 @@ void finalize_eye_model(EyeModel& eye) {
     }
     curves[mu] = std::move(m.curves);
   }
-  for (Muscle mu : kAllMuscles) eye.muscles[mu].curves = std::move(curves[mu]);
+  for (Muscle mu : kAllMuscles)
+    if (rebuild[mu]) eye.muscles[mu].curves = std::move(curves[mu]);
   update_path_constants(eye);
 }
 

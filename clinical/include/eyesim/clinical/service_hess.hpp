@@ -73,5 +73,8 @@ struct HessResult {
 /// an edit that cannot be applied (its JSON pointer), or for a target beyond ±45° ("targets/<i>").
 /// Non-convergence is per point (failures), never thrown. Cost: ~0.1–0.3 ms per point and chart.
 HessResult run_hess_request(const HessRequest& request);
+/// The same for eyes already built from request.patient and request.scenario (a caller that needs
+/// the eyes too, e.g. the report, builds them once). request.targets must be within ±45°.
+HessResult chart_patient_eyes(const PatientEyes& eyes, const HessRequest& request);
 
 }  // namespace eyesim::clinical

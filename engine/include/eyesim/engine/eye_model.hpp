@@ -18,6 +18,14 @@ struct MuscleCurves {
   SmoothSegmentedCurve passive_force_length;  ///< f_PE(l/l_opt)
   SmoothSegmentedCurve force_velocity;        ///< f_V(v/(v_max·l_opt)), v < 0 shortening
   SmoothSegmentedCurve tendon_force_length;   ///< f_T(l_t/l_ts), used only with an elastic tendon
+  /// The parameter sets the curves were built from (set by build_muscle_curves): finalize_eye_model
+  /// rebuilds only when a muscle's parameters differ from them, so re-finalizing an edited model
+  /// (whose edits never touch the curves) costs no curve construction.
+  bool built = false;
+  ActiveForceLengthParams built_active_force_length;
+  PassiveForceLengthParams built_passive_force_length;
+  ForceVelocityParams built_force_velocity;
+  TendonForceLengthParams built_tendon_force_length;
 };
 
 /// One extraocular muscle (docs/model.md §Muscle path, §Hill muscle).
