@@ -2,7 +2,7 @@
 /// Patient files, schema "eyesim.patient/1" (docs/clinical.md, docs/patient.schema.json): who the
 /// patient is, which model their eyes start from, and per eye the disorders, surgeries and free
 /// parameter edits that turn the model into their eyes; named surgery plans (scenarios); optional
-/// measured Hess data. Plain data; the edits are applied by patient_eyes() (disorders.hpp).
+/// measured Hess data. Plain data; build_patient_eyes (patient_eyes.hpp) applies the edits.
 #include <array>
 #include <map>
 #include <optional>

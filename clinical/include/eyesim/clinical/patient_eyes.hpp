@@ -38,10 +38,15 @@ struct PatientEyes {
   const PatientEye& eye(Side s) const { return s == Side::Right ? right : left; }
 };
 
-/// Builds both eyes of `patient` with the surgeries of `scenario` added ("" or "pre-op": none).
-/// `reference_options` fixes the innervation law whose primary-position command is u0.
-/// Throws InputError naming the JSON pointer of an edit that cannot be applied (e.g. a
-/// transposition that would move an insertion onto the cornea) or "--scenario".
+/// Builds both eyes of `patient` with the surgeries of `scenario` added ("" or "pre-op": none):
+/// the base model (`/model`; IPD from the patient if given), then per eye its globe radius, muscle
+/// edits, disorders and surgeries in that order, each checked against the model's invariants as it
+/// is applied (find_model_issue), and finally finalize_eye_model on the reference and the
+/// patient's eye. u0 is the reference eye's primary-position command under the clinic's
+/// innervation law (clinic_innervation_law). Throws InputError naming the JSON pointer of the edit
+/// that cannot be applied or that leaves an invalid eye ("/eyes/right/muscles/LR/pulley_shift_mm:
+/// leaves an invalid eye: the LR pulley lies inside the globe (...)"; a transposition that would
+/// move an insertion onto the cornea), "/model" for an unknown base model, or "--scenario".
 PatientEyes build_patient_eyes(const Patient& patient, const std::string& scenario);
 
 /// The activations the patient's eye receives for command u (InnervationMap above), clamped to
@@ -50,7 +55,8 @@ PatientEyes build_patient_eyes(const Patient& patient, const std::string& scenar
 MuscleActivations route_innervation(const PatientEye& eye, const MuscleActivations& command, bool burst = false);
 
 /// The single edits, exposed for tests and the planner. `where` names the patient-file field for
-/// errors. Each returns a new model; the input is not changed.
+/// errors. Each returns a new model; the input is not changed. The result is not finalized: check
+/// it with find_model_issue, and finalize_eye_model it before a solver sees it.
 EyeModel apply_surgery(const EyeModel& eye, const Surgery& s, const std::string& where);
 void apply_disorder(EyeModel& eye, InnervationMap& map, const Disorder& d);
 

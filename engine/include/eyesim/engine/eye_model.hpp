@@ -1,7 +1,9 @@
 #pragma once
 /// The immutable parameters of the oculomotor plant (DESIGN.md §1, STYLE.md §2): plain data,
-/// loaded from a model file (model_io.hpp), SI units inside, one EyeModel per eye. A clinical edit
-/// is a function from model to model; solvers take `const EyeModel&` and keep no state.
+/// loaded from a model file (model_io.hpp) or an .osim file (osim_import.hpp), SI units inside, one
+/// EyeModel per eye. A clinical edit is a function from model to model; every model reaches the
+/// solvers through finalize_eye_model (finalize.hpp), which checks its invariants and builds the
+/// derived data (curves, path constants); solvers take `const EyeModel&` and keep no state.
 #include <array>
 #include <string>
 #include <vector>
@@ -149,11 +151,12 @@ inline double max_dynamic_activation(const MuscleParameters& muscle) {
   return muscle.burst_reserve * muscle.activation_cap;
 }
 
-/// Rebuilds every muscle's curves from its parameters. Call after editing curve parameters.
-/// Throws std::invalid_argument if a parameter set violates the curve constraints.
+/// Builds the muscle's four curves from its parameter sets and records those sets in
+/// curves.built_* (finalize_eye_model calls it when they changed). Throws std::invalid_argument
+/// if a parameter set violates the curve constraints.
 void build_muscle_curves(MuscleParameters& muscle);
 
-/// The left eye as the mirror image of `right` (every point x -> -x, side = Left).
+/// The left eye as the mirror image of `right` (every point x -> -x, side = Left), finalized.
 EyeModel mirror_eye_model(const EyeModel& right);
 
 }  // namespace eyesim
