@@ -12,7 +12,7 @@ namespace eyesim::cli {
 namespace {
 
 constexpr const char* kHelp = R"(Usage: eyesim hess PATIENT [--scenario NAME] [--fixing right|left|both]
-                   [--targets FILE] [--units deg|pd] [--json]
+                   [--targets FILE] [--units deg|pd] [--head-tilt DEG] [--json]
 
 Hess–Lancaster charts under Hering's law (the SEE++/Orbit procedure): for each target of the
 fixing eye, the command the healthy reference eye would need, sent to both of the patient's
@@ -28,6 +28,9 @@ eyes; the plotted point is where the other eye settles.
   --format F -o FILE  draw the charts instead: svg, png or pdf (written atomically); measured
                    points of the patient file are drawn in green
   --overlay NAME   with --format: draw scenario NAME over the charts (orange, dashed, legend)
+  --head-tilt DEG  Bielschowsky head-tilt test: the head tilted DEG to the patient's right
+                   shoulder (negative: left), both eyes counter-rolling by 4.6 deg per 30 deg
+                   (the right eye intorts on a right tilt); range ±60
 
 Signs (SEE++): HD + = eso (towards the nose); VD + = left eye lower with the right eye fixing,
 right eye higher with the left eye fixing; torsion + = incyclo. Tables are in the patient's
@@ -60,7 +63,8 @@ std::optional<reports::ImageFormat> parse_image_output(const Args& args) {
 }  // namespace
 
 int run_hess(const Argv& argv) {
-  const Args args(argv, {"--scenario", "--fixing", "--targets", "--units", "--format", "-o", "--overlay"}, {"--json", "--list"});
+  const Args args(argv, {"--scenario", "--fixing", "--targets", "--units", "--format", "-o", "--overlay", "--head-tilt"},
+                  {"--json", "--list"});
   if (args.flag("--help")) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -81,6 +85,11 @@ int run_hess(const Argv& argv) {
   rq.patient = clinical::load_patient_input(args.positionals()[0]);
   rq.scenario = args.value_or("--scenario", "pre-op");
   rq.overlay_scenario = args.value("--overlay");
+  if (args.value("--head-tilt")) {
+    const double tilt_deg = parse_number_list(*args.value("--head-tilt"), 1, "--head-tilt")[0];
+    if (!(std::abs(tilt_deg) <= 60)) throw InputError("--head-tilt", "must be within ±60 degrees");
+    rq.options.head_tilt = units::deg_to_rad(tilt_deg);
+  }
 
   const clinical::HessResult result =
       with_option_names({{"overlay_scenario", "--overlay"}}, [&] { return clinical::run_hess_request(rq); });

@@ -21,7 +21,14 @@ struct Settled {
 // innervation map, and the pose the patient's eye settles at under it.
 Settled drive(const PatientEye& eye, const GazeDirection& c, const HessOptions& o, const FickAngles* warm) {
   Settled s;
-  const InnervationResult u = innervate_gaze(eye.reference, c, TorsionRule::Listing, o.innervation);
+  const double roll = counter_roll(eye.model.side, o);
+  InnervationResult u;
+  if (roll == 0) {
+    u = innervate_gaze(eye.reference, c, TorsionRule::Listing, o.innervation);
+  } else {
+    const FickAngles q = fick_from_gaze(eye.model.side, c, 0.0);
+    u = innervate_gaze(eye.reference, c, TorsionRule::Fixed, o.innervation, compute_listing_torsion(q.h, q.v) + roll);
+  }
   if (u.status == InnervationStatus::SolverFailed) return s;
   const MuscleActivations a = route_innervation(eye, u.activations);
   const EquilibriumResult e = solve_equilibrium(eye.model, a, {}, warm);
@@ -35,6 +42,11 @@ Eigen::Vector2d vec(const GazeDirection& g) { return {g.az, g.el}; }
 GazeDirection gaze(const Eigen::Vector2d& v) { return {v[0], v[1]}; }
 
 }  // namespace
+
+double counter_roll(Side side, const HessOptions& o) {
+  const double roll = o.counter_roll_gain * o.head_tilt;  // a right tilt intorts the right eye
+  return side == Side::Right ? roll : -roll;
+}
 
 const HessPoint* find_inner_point(const HessChart& chart, double az_deg, double el_deg, bool converged_only) {
   for (const HessPoint& p : chart.points)
@@ -141,7 +153,7 @@ std::vector<HessChart> compute_hess(const PatientEyes& eyes, const std::vector<H
       pt.hd = f.pose.h - aligned.h;                           // + adducted = eso
       const double dv = f.pose.v - aligned.v;                 // + plotted eye higher
       pt.vd = F == Side::Right ? -dv : dv;                    // SEE++ sign per fixing eye
-      pt.torsion = f.pose.t - compute_listing_torsion(aligned.h, aligned.v);  // + incyclo
+      pt.torsion = f.pose.t - compute_listing_torsion(aligned.h, aligned.v) - counter_roll(O, o);  // + incyclo
       chart.points.push_back(pt);
     }
     charts.push_back(std::move(chart));

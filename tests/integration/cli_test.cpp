@@ -1144,6 +1144,30 @@ TEST(CliModelGate, ClinicalFadenExportsAPhysicalModel) {
   std::remove(out.c_str());
 }
 
+// hess --head-tilt (the Bielschowsky test): the JSON names the tilt; the left SO palsy's left
+// hypertropia (VD < 0 with the right eye fixing) is larger on a left tilt than on a right one;
+// a tilt beyond ±60 degrees or not a number is exit 2 before any work.
+TEST(CliHess, HeadTiltTest) {
+  auto primary_vd = [](const std::string& tilt) {
+    const CliRun r = run("hess l-iv-palsy --json --units pd --fixing right --head-tilt " + tilt);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_DOUBLE_EQ(j["head_tilt_deg"].get<double>(), std::stod(tilt));
+    for (const auto& p : j["charts"][0]["points"])
+      if (p["target"]["az"] == 0 && p["target"]["el"] == 0) return p["deviation"]["vd_pd"].get<double>();
+    return 0.0;
+  };
+  EXPECT_LT(primary_vd("-30"), primary_vd("30") - 4);
+  const CliRun text = run("hess l-iv-palsy --head-tilt -30");
+  EXPECT_NE(text.out.find("head tilted 30 deg to the patient's left shoulder"), std::string::npos) << text.out;
+  for (const char* bad : {"61", "-90", "left"}) {
+    const CliRun r = run(std::string("hess l-iv-palsy --head-tilt ") + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.err.find("--head-tilt"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << bad;
+  }
+}
+
 }  // namespace
 
 // simulate's range errors print their bounds as numbers (they printed "[0.000000, 0]" for the

@@ -119,6 +119,7 @@ std::string write_hess_json(const HessResult& r) {
                     {"model", r.model_name},
                     {"scenario", r.scenario},
                     {"innervation_law", r.innervation_law},
+                    {"head_tilt_deg", units::rad_to_deg(r.head_tilt)},
                     {"charts", charts}};
   eyesim::detail::require_finite_json(doc);
   return doc.dump(2) + "\n";
@@ -142,6 +143,9 @@ std::string write_hess_text(const HessResult& r) {
   out += printf_string(
       "deviations in %s; HD + eso, VD + = plotted eye lower (R fixing) / higher (L fixing), torsion + incyclo\n",
       r.pd_units ? "prism dioptres" : "degrees");
+  if (r.head_tilt != 0)
+    out += printf_string("head tilted %.0f deg to the patient's %s shoulder (Bielschowsky); both eyes counter-roll\n",
+                         std::abs(units::rad_to_deg(r.head_tilt)), r.head_tilt > 0 ? "right" : "left");
   for (size_t i = 0; i < r.charts.size(); ++i) append_table_text(out, r.charts[i], r.squint_tables[i], r.pd_units);
   return out;
 }

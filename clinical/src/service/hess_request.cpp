@@ -37,6 +37,7 @@ HessResult chart_patient_eyes(const PatientEyes& eyes, const HessRequest& rq) {
   out.model_name = eyes.base.name;
   out.scenario = eyes.scenario;
   out.innervation_law = describe_innervation_law(rq.options.innervation);
+  out.head_tilt = rq.options.head_tilt;
   out.pd_units = rq.pd_units;
   out.warnings = rq.patient.warnings;
   out.charts = compute_hess(eyes, targets, rq.fixing, rq.options);

@@ -28,11 +28,25 @@ std::vector<HessTarget> default_hess_targets();
 /// The inner field only (the nine diagnostic positions used by the squint-angle table).
 std::vector<HessTarget> nine_position_targets();
 
+/// Ocular counter-roll per unit of static head tilt: 4.6° at 30° (Otero-Millan et al. 2017; Yang
+/// 2023: 0.17–0.18 at 30°; Simonsz 1985: 5.4 ± 2.4° at 45°), taken as linear in the tilt.
+inline constexpr double kCounterRollGain = 4.6 / 30.0;
+
 struct HessOptions {
   InnervationOptions innervation = clinic_innervation_law();  // physiological law (DESIGN.md §3)
   double tolerance = 1e-6;  ///< on the fixing eye's gaze error [rad] in step (A)
   int max_iterations = 40;
+  /// Static head tilt [rad], + = towards the patient's right shoulder (Bielschowsky head-tilt
+  /// test). Both eyes counter-roll by counter_roll_gain·tilt against it: on a right tilt the right
+  /// eye intorts and the left eye extorts. Each eye's command is then the healthy reference's for
+  /// its gaze with Listing's torsion plus that roll (TorsionRule::Fixed), and the chart's torsion
+  /// is measured from it. 0: Listing's law alone (docs/clinical.md §Head tilt).
+  double head_tilt = 0;
+  double counter_roll_gain = kCounterRollGain;
 };
+
+/// The torsion [rad, + intorsion] an eye on `side` adds to Listing's for the options' head tilt.
+double counter_roll(Side side, const HessOptions& options);
 
 struct EyePosition {
   GazeDirection gaze;  ///< [rad], head frame

@@ -56,6 +56,7 @@ struct HessResult {
   std::string model_name;            ///< the base model the patient file names
   std::string scenario;              ///< "pre-op" or the scenario charted
   std::string innervation_law;       ///< describe_innervation_law of the request's law
+  double head_tilt = 0;              ///< the request's static head tilt [rad], + right shoulder
   bool pd_units = false;             ///< the request's unit (the text table and reading use it)
   std::vector<HessChart> charts;     ///< one per request.fixing entry
   std::vector<SquintTable> squint_tables;  ///< squint_tables[i] is charts[i]'s
