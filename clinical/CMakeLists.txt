@@ -8,6 +8,7 @@ add_library(eyesim_clinical
   src/patient_eyes.cpp
   src/hess.cpp
   src/hess_reading.cpp
+  src/three_step.cpp
   src/validation.cpp
   src/service/patient_input.cpp
   src/service/hess_request.cpp
