@@ -1,0 +1,196 @@
+// The OSMesa context and the one shader program of the renderer (docs/render.md §Driver).
+#define GL_GLEXT_PROTOTYPES 1
+#include "gl_context.hpp"
+
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace eyesim::render::detail {
+namespace {
+
+// GLSL 3.30: valid in a core-profile context and in Mesa's compatibility context alike.
+constexpr const char* kVertexShader = R"(#version 330
+uniform mat4 u_mvp;
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec3 a_color;
+layout(location = 3) in float a_unlit;
+out vec3 v_pos;
+out vec3 v_normal;
+out vec3 v_color;
+out float v_unlit;
+void main() {
+  v_pos = a_pos; v_normal = a_normal; v_color = a_color; v_unlit = a_unlit;
+  gl_Position = u_mvp * vec4(a_pos, 1.0);
+}
+)";
+// Lambert shading, two-sided (the normal is turned towards the camera), unlit objects keep
+// their colour exactly.
+constexpr const char* kFragmentShader = R"(#version 330
+uniform vec3 u_eye;
+uniform vec3 u_to_light;
+uniform vec3 u_light_color;
+uniform float u_ambient;
+in vec3 v_pos;
+in vec3 v_normal;
+in vec3 v_color;
+in float v_unlit;
+out vec4 frag;
+void main() {
+  if (v_unlit > 0.5) { frag = vec4(v_color, 1.0); return; }
+  vec3 n = normalize(v_normal);
+  if (dot(n, u_eye - v_pos) < 0.0) n = -n;
+  float d = max(dot(n, u_to_light), 0.0);
+  frag = vec4(min(v_color * (u_ambient + (1.0 - u_ambient) * d * u_light_color), vec3(1.0)), 1.0);
+}
+)";
+
+GLuint compile(GLenum type, const char* src) {
+  const GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[1024] = {};
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("render: shader compilation failed: ") + log);
+  }
+  return s;
+}
+
+std::string gl_string(GLenum name) {
+  const auto* s = reinterpret_cast<const char*>(glGetString(name));
+  return s ? s : "";
+}
+
+}  // namespace
+
+struct GlContext::Impl {
+  OSMesaContext ctx = nullptr;
+  GLuint program = 0, vao = 0, vbo = 0;
+  GLint u_mvp = -1, u_eye = -1, u_to_light = -1, u_light_color = -1, u_ambient = -1;
+  bool initialised = false;
+};
+
+GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
+  const int core_attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
+                              OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  impl_->ctx = OSMesaCreateContextAttribs(core_attribs, nullptr);
+  info_.core_profile = impl_->ctx != nullptr;
+  if (!impl_->ctx) impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  if (!impl_->ctx) throw std::runtime_error("render: OSMesa could not create a GL context (is Mesa's libOSMesa installed?)");
+}
+
+GlContext::~GlContext() {
+  if (impl_->ctx) OSMesaDestroyContext(impl_->ctx);
+}
+
+void GlContext::make_current(int width, int height) {
+  if (width != width_ || height != height_ || OSMesaGetCurrentContext() != impl_->ctx) {
+    if (width != width_ || height != height_) {
+      buffer_.assign(static_cast<size_t>(width) * height * 4, 0);
+      buffer_.shrink_to_fit();
+      width_ = width;
+      height_ = height;
+    }
+    if (!OSMesaMakeCurrent(impl_->ctx, buffer_.data(), GL_UNSIGNED_BYTE, width, height))
+      throw std::runtime_error("render: OSMesaMakeCurrent failed");
+  }
+  if (impl_->initialised) return;
+  info_.gl_version = gl_string(GL_VERSION);
+  info_.gl_renderer = gl_string(GL_RENDERER);
+  info_.gl_vendor = gl_string(GL_VENDOR);
+  info_.glsl_version = gl_string(GL_SHADING_LANGUAGE_VERSION);
+  if (info_.gl_version.empty())
+    throw std::runtime_error("render: glGetString(GL_VERSION) is empty: GL calls do not reach OSMesa (is libGL linked too?)");
+  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader), fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+  Impl& g = *impl_;
+  g.program = glCreateProgram();
+  glAttachShader(g.program, vs);
+  glAttachShader(g.program, fs);
+  glLinkProgram(g.program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(g.program, GL_LINK_STATUS, &ok);
+  if (!ok) throw std::runtime_error("render: shader program did not link");
+  g.u_mvp = glGetUniformLocation(g.program, "u_mvp");
+  g.u_eye = glGetUniformLocation(g.program, "u_eye");
+  g.u_to_light = glGetUniformLocation(g.program, "u_to_light");
+  g.u_light_color = glGetUniformLocation(g.program, "u_light_color");
+  g.u_ambient = glGetUniformLocation(g.program, "u_ambient");
+  glGenVertexArrays(1, &g.vao);
+  glGenBuffers(1, &g.vbo);
+  glBindVertexArray(g.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  const GLsizei stride = kFloatsPerVertex * sizeof(float);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
+  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
+  glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(9 * sizeof(float)));
+  for (GLuint i = 0; i < 4; ++i) glEnableVertexAttribArray(i);
+  glEnable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  g.initialised = true;
+}
+
+void GlContext::upload(const Mesh& mesh) {
+  glBindBuffer(GL_ARRAY_BUFFER, impl_->vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(float)), mesh.vertices.data(),
+               GL_STREAM_DRAW);
+}
+
+void GlContext::draw(const Scene& scene, const Eigen::Matrix4f& mvp, const Vec3& eye, const Mesh& mesh) {
+  const Impl& g = *impl_;
+  glViewport(0, 0, width_, height_);
+  glClearColor(float(scene.background[0]), float(scene.background[1]), float(scene.background[2]), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glUseProgram(g.program);
+  glBindVertexArray(g.vao);
+  glUniformMatrix4fv(g.u_mvp, 1, GL_FALSE, mvp.data());
+  glUniform3f(g.u_eye, float(eye.x()), float(eye.y()), float(eye.z()));
+  const Vec3 to_light = -scene.light.direction.normalized();
+  glUniform3f(g.u_to_light, float(to_light.x()), float(to_light.y()), float(to_light.z()));
+  glUniform3f(g.u_light_color, float(scene.light.color[0]), float(scene.light.color[1]), float(scene.light.color[2]));
+  glUniform1f(g.u_ambient, float(scene.light.ambient));
+  glDrawArrays(GL_TRIANGLES, 0, mesh.vertex_count());
+  glFinish();
+}
+
+Image GlContext::read_image() const {
+  Image img;
+  img.width = width_;
+  img.height = height_;
+  img.rgb.resize(static_cast<size_t>(width_) * height_ * 3);
+  for (int y = 0; y < height_; ++y) {
+    const std::uint8_t* src = buffer_.data() + static_cast<size_t>(height_ - 1 - y) * width_ * 4;  // bottom-up
+    std::uint8_t* dst = img.rgb.data() + static_cast<size_t>(y) * width_ * 3;
+    for (int x = 0; x < width_; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+  return img;
+}
+
+GlContext& thread_gl_context() {
+  thread_local GlContext context;
+  return context;
+}
+
+}  // namespace eyesim::render::detail
+
+namespace eyesim::render {
+DriverInfo render_driver_info() {
+  detail::GlContext& gl = detail::thread_gl_context();
+  gl.make_current(1, 1);
+  return gl.info();
+}
+}  // namespace eyesim::render

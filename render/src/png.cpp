@@ -1,0 +1,60 @@
+// PNG encoding with libpng at zlib level 1 and no row filter (debian-deps.md §3c: ≈ 4× faster
+// than the default level for files ≈ 25 % larger). reports/ writes its charts' PNGs through
+// cairo, which offers no compression setting and takes ARGB surfaces; rendered frames are RGB
+// bytes already, so they go to libpng directly.
+#include "eyesim/render/png.hpp"
+
+#include <png.h>
+#include <zlib.h>
+
+#include <csetjmp>
+#include <stdexcept>
+
+#include "eyesim/engine/atomic_file.hpp"
+
+namespace eyesim::render {
+namespace {
+
+void append(png_structp png, png_bytep data, png_size_t n) {
+  auto* out = static_cast<std::string*>(png_get_io_ptr(png));
+  out->append(reinterpret_cast<const char*>(data), n);
+}
+void no_flush(png_structp) {}
+
+}  // namespace
+
+std::string encode_png(const Image& image) {
+  if (image.width < 1 || image.height < 1 ||
+      image.rgb.size() != static_cast<size_t>(image.width) * static_cast<size_t>(image.height) * 3)
+    throw std::invalid_argument("encode_png: image is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                                " but holds " + std::to_string(image.rgb.size()) + " bytes");
+  std::string out;
+  out.reserve(image.rgb.size() / 2);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (!png) throw std::runtime_error("encode_png: png_create_write_struct failed");
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    throw std::runtime_error("encode_png: png_create_info_struct failed");
+  }
+  // libpng reports errors by longjmp; nothing with a destructor is created after this point.
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw std::runtime_error("encode_png: libpng failed");
+  }
+  png_set_write_fn(png, &out, append, no_flush);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
+               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, Z_BEST_SPEED);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+  png_write_info(png, info);
+  for (int y = 0; y < image.height; ++y)
+    png_write_row(png, const_cast<png_bytep>(image.rgb.data() + static_cast<size_t>(y) * image.width * 3));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
+void write_png_file(const std::string& path, const Image& image) { write_file_atomically(path, encode_png(image)); }
+
+}  // namespace eyesim::render
