@@ -6,6 +6,7 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -81,7 +82,10 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
   const int core_attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
                               OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                               OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-  impl_->ctx = OSMesaCreateContextAttribs(core_attribs, nullptr);
+  // EYESIM_GL_CONTEXT=legacy skips the core-profile attempt (driver debugging; docs/render.md).
+  const char* want = std::getenv("EYESIM_GL_CONTEXT");
+  const bool legacy_only = want && std::string(want) == "legacy";
+  if (!legacy_only) impl_->ctx = OSMesaCreateContextAttribs(core_attribs, nullptr);
   info_.core_profile = impl_->ctx != nullptr;
   if (!impl_->ctx) impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!impl_->ctx) throw std::runtime_error("render: OSMesa could not create a GL context (is Mesa's libOSMesa installed?)");

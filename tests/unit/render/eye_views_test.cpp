@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <optional>
+#include <thread>
 #include <unistd.h>
 
 #include "eyesim/engine/model_io.hpp"
@@ -243,6 +244,29 @@ TEST(EyeViews, ImageRowsAreTopFirst) {
   const auto b = find_color(render_eye_views(s, poses_for(m, {}, {}))[0], kMagenta);
   ASSERT_TRUE(b);
   EXPECT_NEAR(b->y, 120 - focal_px(RenderOptions{}) * 0.2, kPixelTolerance);
+}
+
+// Where the core profile is unavailable the renderer falls back to a legacy context
+// (EYESIM_GL_CONTEXT=legacy forces it on a new thread): same shaders, the same pixels.
+TEST(EyeViews, LegacyContextFallbackRendersTheSameImage) {
+  const OculomotorModel m = default_model();
+  const Scene room = load_scene("room");
+  const auto poses = poses_for(m, {deg_to_rad(5), deg_to_rad(-3), 0}, {});
+  const auto core = render_eye_views(room, poses);
+  ASSERT_EQ(::setenv("EYESIM_GL_CONTEXT", "legacy", 1), 0);
+  std::array<Image, 2> legacy;
+  DriverInfo info;
+  std::thread t([&] {
+    info = render_driver_info();
+    legacy = render_eye_views(room, poses);
+  });
+  t.join();
+  ::unsetenv("EYESIM_GL_CONTEXT");
+  EXPECT_FALSE(info.core_profile);
+  EXPECT_FALSE(info.gl_version.empty());
+  EXPECT_EQ(info.gl_version.find("Core"), std::string::npos) << info.gl_version;
+  EXPECT_EQ(legacy[0].rgb, core[0].rgb);
+  EXPECT_EQ(legacy[1].rgb, core[1].rgb);
 }
 
 long resident_kib() {
