@@ -20,12 +20,14 @@ layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_color;
 layout(location = 3) in float a_unlit;
+layout(location = 4) in vec2 a_uv;
+out vec2 v_uv;
 out vec3 v_pos;
 out vec3 v_normal;
 out vec3 v_color;
 out float v_unlit;
 void main() {
-  v_pos = a_pos; v_normal = a_normal; v_color = a_color; v_unlit = a_unlit;
+  v_uv = a_uv; v_pos = a_pos; v_normal = a_normal; v_color = a_color; v_unlit = a_unlit;
   gl_Position = u_mvp * vec4(a_pos, 1.0);
 }
 )";
@@ -36,17 +38,21 @@ uniform vec3 u_eye;
 uniform vec3 u_to_light;
 uniform vec3 u_light_color;
 uniform float u_ambient;
+uniform int u_textured;
+uniform sampler2D u_texture;
+in vec2 v_uv;
 in vec3 v_pos;
 in vec3 v_normal;
 in vec3 v_color;
 in float v_unlit;
 out vec4 frag;
 void main() {
-  if (v_unlit > 0.5) { frag = vec4(v_color, 1.0); return; }
+  vec3 base = u_textured != 0 ? v_color * texture(u_texture, v_uv).rgb : v_color;
+  if (v_unlit > 0.5) { frag = vec4(base, 1.0); return; }
   vec3 n = normalize(v_normal);
   if (dot(n, u_eye - v_pos) < 0.0) n = -n;
   float d = max(dot(n, u_to_light), 0.0);
-  frag = vec4(min(v_color * (u_ambient + (1.0 - u_ambient) * d * u_light_color), vec3(1.0)), 1.0);
+  frag = vec4(min(base * (u_ambient + (1.0 - u_ambient) * d * u_light_color), vec3(1.0)), 1.0);
 }
 )";
 
@@ -74,7 +80,11 @@ std::string gl_string(GLenum name) {
 struct GlContext::Impl {
   OSMesaContext ctx = nullptr;
   GLuint program = 0, vao = 0, vbo = 0;
-  GLint u_mvp = -1, u_eye = -1, u_to_light = -1, u_light_color = -1, u_ambient = -1;
+  GLint u_mvp = -1, u_eye = -1, u_to_light = -1, u_light_color = -1, u_ambient = -1, u_textured = -1, u_texture = -1;
+  // Textures uploaded so far, kept with their image so a pointer is never reused while cached;
+  // cleared when it holds kMaxCachedTextures (bounded memory for a long-running server).
+  std::vector<std::pair<std::shared_ptr<const Texture>, GLuint>> textures;
+  GLuint texture_for(const std::shared_ptr<const Texture>& t);
   bool initialised = false;
 };
 
@@ -129,6 +139,8 @@ void GlContext::make_current(int width, int height) {
   g.u_to_light = glGetUniformLocation(g.program, "u_to_light");
   g.u_light_color = glGetUniformLocation(g.program, "u_light_color");
   g.u_ambient = glGetUniformLocation(g.program, "u_ambient");
+  g.u_textured = glGetUniformLocation(g.program, "u_textured");
+  g.u_texture = glGetUniformLocation(g.program, "u_texture");
   glGenVertexArrays(1, &g.vao);
   glGenBuffers(1, &g.vbo);
   glBindVertexArray(g.vao);
@@ -138,7 +150,8 @@ void GlContext::make_current(int width, int height) {
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
   glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
   glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(9 * sizeof(float)));
-  for (GLuint i = 0; i < 4; ++i) glEnableVertexAttribArray(i);
+  glVertexAttribPointer(4, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(10 * sizeof(float)));
+  for (GLuint i = 0; i < 5; ++i) glEnableVertexAttribArray(i);
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
   g.initialised = true;
@@ -151,7 +164,7 @@ void GlContext::upload(const Mesh& mesh) {
 }
 
 void GlContext::draw(const Scene& scene, const Eigen::Matrix4f& mvp, const Vec3& eye, const Mesh& mesh) {
-  const Impl& g = *impl_;
+  Impl& g = *impl_;
   glViewport(0, 0, width_, height_);
   glClearColor(float(scene.background[0]), float(scene.background[1]), float(scene.background[2]), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -163,7 +176,14 @@ void GlContext::draw(const Scene& scene, const Eigen::Matrix4f& mvp, const Vec3&
   glUniform3f(g.u_to_light, float(to_light.x()), float(to_light.y()), float(to_light.z()));
   glUniform3f(g.u_light_color, float(scene.light.color[0]), float(scene.light.color[1]), float(scene.light.color[2]));
   glUniform1f(g.u_ambient, float(scene.light.ambient));
-  glDrawArrays(GL_TRIANGLES, 0, mesh.vertex_count());
+  glUniform1i(g.u_texture, 0);
+  glActiveTexture(GL_TEXTURE0);
+  for (const Batch& b : mesh.batches) {
+    if (b.count == 0) continue;
+    glUniform1i(g.u_textured, b.texture ? 1 : 0);
+    if (b.texture) glBindTexture(GL_TEXTURE_2D, impl_->texture_for(b.texture));
+    glDrawArrays(GL_TRIANGLES, b.first, b.count);
+  }
   glFinish();
 }
 
@@ -182,6 +202,28 @@ Image GlContext::read_image() const {
     }
   }
   return img;
+}
+
+GLuint GlContext::Impl::texture_for(const std::shared_ptr<const Texture>& t) {
+  constexpr size_t kMaxCachedTextures = 32;
+  for (const auto& [tex, id] : textures)
+    if (tex == t) return id;
+  if (textures.size() >= kMaxCachedTextures) {
+    for (const auto& entry : textures) glDeleteTextures(1, &entry.second);
+    textures.clear();
+  }
+  GLuint id = 0;
+  glGenTextures(1, &id);
+  glBindTexture(GL_TEXTURE_2D, id);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, t->width, t->height, 0, GL_RGB, GL_UNSIGNED_BYTE, t->rgb.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  textures.emplace_back(t, id);
+  return id;
 }
 
 GlContext& thread_gl_context() {

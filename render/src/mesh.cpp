@@ -14,9 +14,10 @@ struct Writer {
   Mesh& m;
   Color color;
   bool unlit;
-  void vertex(const Vec3& p, const Vec3& n) {
+  void vertex(const Vec3& p, const Vec3& n, double s = 0, double t = 0) {
     const float f[kFloatsPerVertex] = {float(p.x()), float(p.y()), float(p.z()), float(n.x()), float(n.y()), float(n.z()),
-                                       float(color[0]), float(color[1]), float(color[2]), unlit ? 1.0f : 0.0f};
+                                       float(color[0]), float(color[1]), float(color[2]), unlit ? 1.0f : 0.0f,
+                                       float(s), float(t)};
     m.vertices.insert(m.vertices.end(), f, f + kFloatsPerVertex);
   }
   // Triangle a, b, c with one flat normal.
@@ -47,8 +48,18 @@ void add_plane(const SceneObject& o, Mesh& m) {
       const Vec3 b = corner + right * (w * (i + 1) / nx) + up * (h * j / ny);
       const Vec3 c = corner + right * (w * (i + 1) / nx) + up * (h * (j + 1) / ny);
       const Vec3 d = corner + right * (w * i / nx) + up * (h * (j + 1) / ny);
-      wr.quad(a, b, c, d, n);
+      // Texture coordinates: s across the width, t = 0 at the plane's top edge (the image's top row).
+      const double ru = o.texture_repeat[0], rv = o.texture_repeat[1];
+      const double s0 = ru * i / nx, s1 = ru * (i + 1) / nx, t0 = rv * (1 - double(j) / ny), t1 = rv * (1 - double(j + 1) / ny);
+      wr.vertex(a, n, s0, t0); wr.vertex(b, n, s1, t0); wr.vertex(c, n, s1, t1);
+      wr.vertex(a, n, s0, t0); wr.vertex(c, n, s1, t1); wr.vertex(d, n, s0, t1);
     }
+}
+
+// Starts a new batch when the texture changes.
+void begin_batch(Mesh& m, const std::shared_ptr<const Texture>& tex) {
+  if (!m.batches.empty() && m.batches.back().texture == tex) return;
+  m.batches.push_back(Batch{m.vertex_count(), 0, tex});
 }
 
 void add_box(const SceneObject& o, Mesh& m) {
@@ -104,14 +115,22 @@ void add_cylinder(const SceneObject& o, Mesh& m) {
 
 void build_scene_mesh(const Scene& scene, Mesh& out) {
   out.vertices.clear();
-  for (const SceneObject& o : scene.objects) switch (o.type) {
+  out.batches.clear();
+  static const std::shared_ptr<const Texture> kNone;
+  for (const SceneObject& o : scene.objects) {
+    begin_batch(out, o.type == ShapeType::Plane ? o.texture : kNone);
+    switch (o.type) {
       case ShapeType::Plane: add_plane(o, out); break;
       case ShapeType::Box: add_box(o, out); break;
       case ShapeType::Sphere: add_sphere(o.sphere.center, o.sphere.radius, o.color, o.unlit, out); break;
       case ShapeType::Cylinder: add_cylinder(o, out); break;
     }
+  }
+  begin_batch(out, kNone);
   if (scene.fixation_target)
     add_sphere(scene.fixation_target->position, scene.fixation_target->radius, scene.fixation_target->color, true, out);
+  for (size_t k = 0; k < out.batches.size(); ++k)
+    out.batches[k].count = (k + 1 < out.batches.size() ? out.batches[k + 1].first : out.vertex_count()) - out.batches[k].first;
 }
 
 }  // namespace eyesim::render::detail

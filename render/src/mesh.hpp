@@ -1,16 +1,25 @@
 #pragma once
 // Triangle soup of a scene in H (render/src only): per vertex position [m], unit normal, linear
-// RGB colour and an unlit flag, kFloatsPerVertex floats, counter-clockwise seen from outside.
+// RGB colour, an unlit flag and texture coordinates (s, t), kFloatsPerVertex floats,
+// counter-clockwise seen from outside; split into batches of one texture each.
+#include <memory>
 #include <vector>
 
 #include "eyesim/render/scene.hpp"
 
 namespace eyesim::render::detail {
 
-inline constexpr int kFloatsPerVertex = 10;
+inline constexpr int kFloatsPerVertex = 12;
+
+/// Consecutive vertices drawn with one texture (null: untextured).
+struct Batch {
+  int first = 0, count = 0;
+  std::shared_ptr<const Texture> texture;
+};
 
 struct Mesh {
   std::vector<float> vertices;
+  std::vector<Batch> batches;
   int vertex_count() const { return static_cast<int>(vertices.size() / kFloatsPerVertex); }
 };
 

@@ -1,5 +1,9 @@
 #include "eyesim/render/scene.hpp"
 
+#include <png.h>
+
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -43,13 +47,37 @@ double read_length(const JsonObject& o, const std::string& key) {
   return x;
 }
 
-SceneObject read_object(const JsonObject& o) {
+constexpr int kMaxTextureSize = 4096;
+
+// Decodes a PNG file to 8-bit RGB, rows top first (libpng's simplified API).
+std::shared_ptr<const Texture> read_texture(const std::string& path, const std::string& where) {
+  png_image img;
+  std::memset(&img, 0, sizeof img);
+  img.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&img, path.c_str()))
+    throw InputError(where, "cannot read PNG file \"" + path + "\": " + img.message);
+  if (img.width < 1 || img.height < 1 || img.width > kMaxTextureSize || img.height > kMaxTextureSize) {
+    png_image_free(&img);
+    throw InputError(where, "texture \"" + path + "\" must be at most 4096x4096 pixels");
+  }
+  img.format = PNG_FORMAT_RGB;
+  auto t = std::make_shared<Texture>();
+  t->file = path;
+  t->width = static_cast<int>(img.width);
+  t->height = static_cast<int>(img.height);
+  t->rgb.resize(PNG_IMAGE_SIZE(img));
+  if (!png_image_finish_read(&img, nullptr, t->rgb.data(), 0, nullptr))
+    throw InputError(where, "cannot decode PNG file \"" + path + "\": " + img.message);
+  return t;
+}
+
+SceneObject read_object(const JsonObject& o, const std::string& base_dir) {
   SceneObject obj;
   const std::string type = o.string("type");
   std::set<std::string> allowed{"type", "name", "color", "unlit"};
   if (type == "plane") {
     obj.type = ShapeType::Plane;
-    allowed.insert({"center", "normal", "up", "size", "checker"});
+    allowed.insert({"center", "normal", "up", "size", "checker", "texture"});
     o.allow_only(allowed);
     obj.plane.center = read_point(o, "center");
     obj.plane.normal = read_direction(o, "normal");
@@ -74,6 +102,22 @@ SceneObject read_object(const JsonObject& o) {
       }
       ch.color = read_color(c, "color");
       obj.checker = ch;
+    }
+    if (o.has("texture")) {
+      const JsonObject t = o.object("texture");
+      t.allow_only({"file", "repeat"});
+      const std::string file = t.string("file");
+      if (file.empty()) throw InputError(t.child_path("file"), "must name a PNG file");
+      const std::filesystem::path p(file);
+      const std::string path = p.is_absolute() || base_dir.empty() ? file : (std::filesystem::path(base_dir) / p).string();
+      if (t.has("repeat")) {
+        const auto& r = t.at("repeat");
+        if (!r.is_array() || r.size() != 2) throw InputError(t.child_path("repeat"), "must be an array of 2 numbers");
+        const json rj{{"0", r[0]}, {"1", r[1]}};
+        const JsonObject ro(rj, t.child_path("repeat"), PathStyle::Pointer);
+        obj.texture_repeat = {ro.in_range("0", 1e-3, 1e4), ro.in_range("1", 1e-3, 1e4)};
+      }
+      obj.texture = read_texture(path, t.child_path("file"));
     }
   } else if (type == "box") {
     obj.type = ShapeType::Box;
@@ -109,7 +153,7 @@ SceneObject read_object(const JsonObject& o) {
 
 }  // namespace
 
-Scene parse_scene_json(const std::string& text) {
+Scene parse_scene_json(const std::string& text, const std::string& base_dir) {
   json doc;
   try {
     doc = json::parse(text);
@@ -143,7 +187,7 @@ Scene parse_scene_json(const std::string& text) {
   const auto& objects = top.at("objects");
   if (!objects.is_array()) throw InputError("/objects", "must be an array of objects");
   for (size_t i = 0; i < objects.size(); ++i)
-    s.objects.push_back(read_object(JsonObject(objects[i], "/objects/" + std::to_string(i), PathStyle::Pointer)));
+    s.objects.push_back(read_object(JsonObject(objects[i], "/objects/" + std::to_string(i), PathStyle::Pointer), base_dir));
   return s;
 }
 
@@ -167,7 +211,7 @@ Scene load_scene(const std::string& name_or_path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   try {
-    return parse_scene_json(ss.str());
+    return parse_scene_json(ss.str(), std::filesystem::path(name_or_path).parent_path().string());
   } catch (const InputError& e) {
     throw InputError(name_or_path + ":" + e.where(), e.reason());
   }

@@ -11,6 +11,7 @@
 #include "eyesim/engine/model_io.hpp"
 #include "eyesim/engine/units.hpp"
 #include "eyesim/render/eye_views.hpp"
+#include "eyesim/render/png.hpp"
 #include "eyesim/render/scene.hpp"
 
 namespace eyesim::render {
@@ -267,6 +268,43 @@ TEST(EyeViews, LegacyContextFallbackRendersTheSameImage) {
   EXPECT_EQ(info.gl_version.find("Core"), std::string::npos) << info.gl_version;
   EXPECT_EQ(legacy[0].rgb, core[0].rgb);
   EXPECT_EQ(legacy[1].rgb, core[1].rgb);
+}
+
+// A plane textured from a PNG file shows the image upright and unmirrored: a 2×2 texture (red,
+// green / blue, yellow) on a plane facing the eye fills its four quadrants in that order.
+TEST(EyeViews, TexturedPlaneShowsThePngUpright) {
+  const std::string dir = ::testing::TempDir();
+  Image tex;
+  tex.width = 2;
+  tex.height = 2;
+  tex.rgb = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 0};
+  write_png_file(dir + "eyesim_texture_2x2.png", tex);
+  const std::string scene_path = dir + "eyesim_textured_scene.json";
+  std::ofstream(scene_path) << R"({"schema": "eyesim.scene/1", "name": "tex", "background": [0, 0, 0], "objects": [
+    {"type": "plane", "center": [0.031, 1, 0], "normal": [0, -1, 0], "up": [0, 0, 1], "size": [0.5, 0.4],
+     "color": [1, 1, 1], "unlit": true, "texture": {"file": "eyesim_texture_2x2.png"}}]})";
+  const Scene s = load_scene(scene_path);
+  ASSERT_TRUE(s.objects.at(0).texture);
+  const OculomotorModel m = default_model();
+  auto poses = poses_for(m, {}, {});
+  poses[0].p_HEye = Vec3(0.031, 0, 0);
+  const Image img = render_eye_views(s, poses)[0];
+  const double f = focal_px(RenderOptions{});
+  const auto at = [&](double dx_m, double dz_m) {  // pixel of the plane point (0.031 + dx, 1, dz)
+    const int i = static_cast<int>(160 + f * dx_m), j = static_cast<int>(120 - f * dz_m);
+    const auto* p = &img.rgb[3 * (j * img.width + i)];
+    return std::array<int, 3>{p[0], p[1], p[2]};
+  };
+  constexpr int kTol = 3;  // 8-bit rounding of linear filtering at a texel centre
+  const auto near = [&](std::array<int, 3> got, std::array<int, 3> want) {
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(got[k] - want[k]) > kTol) return false;
+    return true;
+  };
+  EXPECT_TRUE(near(at(-0.125, 0.1), {255, 0, 0}));    // top left: the PNG's first pixel
+  EXPECT_TRUE(near(at(0.125, 0.1), {0, 255, 0}));     // top right
+  EXPECT_TRUE(near(at(-0.125, -0.1), {0, 0, 255}));   // bottom left
+  EXPECT_TRUE(near(at(0.125, -0.1), {255, 255, 0}));  // bottom right
 }
 
 long resident_kib() {

@@ -93,6 +93,19 @@ TEST(Scene, BadScenesNameTheJsonPointer) {
   EXPECT_EQ(where_of(edit("\"name\": \"t\",", "\"name\": \"t\", \"background\": [1, 1, -1],")), "/background/2");
 }
 
+// A texture that is missing or not a PNG is an error at the texture's JSON pointer.
+TEST(Scene, BadTextureNamesTheJsonPointer) {
+  const std::string bad_png = ::testing::TempDir() + "eyesim_not_a_png.png";
+  std::ofstream(bad_png) << "not a png";
+  for (const std::string& file : {std::string("/nonexistent/dir/wood.png"), bad_png}) {
+    SCOPED_TRACE(file);
+    const std::string text = edit("\"size\": [1, 1],", "\"size\": [1, 1], \"texture\": {\"file\": \"" + file + "\"},");
+    EXPECT_EQ(where_of(text), "/objects/1/texture/file");
+  }
+  EXPECT_EQ(where_of(edit("\"size\": [1, 1],", "\"size\": [1, 1], \"texture\": {\"file\": \"" + bad_png + "\", \"repeat\": [1, 0]},")),
+            "/objects/1/texture/repeat/1");
+}
+
 TEST(Scene, LoadSceneNamesTheArgumentAndTheFile) {
   try {
     load_scene("no-such-scene");

@@ -4,6 +4,8 @@
 /// between the globe centres, x = patient's right, y = forward, z = up) in metres; colours are
 /// linear RGB in [0, 1]. A Scene holds no GL state: it can be shared by any number of threads.
 #include <array>
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,11 +44,20 @@ struct Cylinder {
   double radius = 0.05;
 };
 
+/// An image decoded from a PNG file for a textured plane: 8-bit RGB, rows top first.
+struct Texture {
+  std::string file;  ///< the path it was read from
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;
+};
+
 enum class ShapeType { Plane, Box, Sphere, Cylinder };
 
 /// One object of the scene: its shape (the member named by `type` is the one used), its colour,
-/// an optional checkerboard (planes only) and whether it is lit (unlit objects keep their exact
-/// colour in the image, which the fixation target relies on).
+/// an optional checkerboard and texture (planes only: the texture's top row along the plane's top
+/// edge, repeated texture_repeat times across width and height, multiplied by `color`) and
+/// whether it is lit (unlit objects keep their exact colour in the image, which the fixation
+/// target relies on).
 struct SceneObject {
   ShapeType type = ShapeType::Box;
   Plane plane;
@@ -55,6 +66,8 @@ struct SceneObject {
   Cylinder cylinder;
   Color color{0.8, 0.8, 0.8};
   std::optional<Checker> checker;
+  std::shared_ptr<const Texture> texture;  ///< null: no texture
+  std::array<double, 2> texture_repeat{1, 1};
   bool unlit = false;
 };
 
@@ -83,10 +96,12 @@ struct Scene {
   std::vector<SceneObject> objects;
 };
 
-/// Parses a scene file's text (schema "eyesim.scene/1", docs/render.md). Throws InputError whose
-/// where() is the JSON pointer of the offending value ("/objects/2/radius") for invalid JSON, an
-/// unknown or missing field, a wrong type, a non-finite or out-of-range number, or a zero vector.
-Scene parse_scene_json(const std::string& text);
+/// Parses a scene file's text (schema "eyesim.scene/1", docs/render.md). Texture files are read
+/// (PNG) relative to `base_dir` unless absolute (empty: the working directory). Throws InputError
+/// whose where() is the JSON pointer of the offending value ("/objects/2/radius") for invalid
+/// JSON, an unknown or missing field, a wrong type, a non-finite or out-of-range number, a zero
+/// vector, or a texture file that cannot be read as a PNG of at most 4096×4096 pixels.
+Scene parse_scene_json(const std::string& text, const std::string& base_dir = "");
 
 /// A built-in scene by name ("room", "hess-screen", "checkerboard-wall"; compiled into the
 /// library from data/scenes/), or a scene file when the argument contains '/' or ends in .json.
