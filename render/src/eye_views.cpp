@@ -75,7 +75,7 @@ std::array<Image, 2> render_eye_views(const Scene& scene, const std::array<EyeCa
   std::array<Image, 2> out;
   for (int eye = 0; eye < 2; ++eye) {
     gl.draw(scene, view_projection(poses[eye], options), poses[eye].p_HEye, mesh);
-    out[eye] = gl.read_image();
+    out[eye] = gl.read_image(options.depth, options.near_clip, options.far_clip);
   }
   return out;
 }

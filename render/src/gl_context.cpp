@@ -7,6 +7,7 @@
 #include <GL/glext.h>
 
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -187,7 +188,7 @@ void GlContext::draw(const Scene& scene, const Eigen::Matrix4f& mvp, const Vec3&
   glFinish();
 }
 
-Image GlContext::read_image() const {
+Image GlContext::read_image(bool depth, double near, double far) const {
   Image img;
   img.width = width_;
   img.height = height_;
@@ -200,6 +201,20 @@ Image GlContext::read_image() const {
       dst[3 * x + 1] = src[4 * x + 1];
       dst[3 * x + 2] = src[4 * x + 2];
     }
+  }
+  if (depth) {
+    std::vector<float> window(static_cast<size_t>(width_) * height_);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, window.data());
+    img.depth.resize(window.size());
+    for (int y = 0; y < height_; ++y)
+      for (int x = 0; x < width_; ++x) {
+        const double d = window[static_cast<size_t>(height_ - 1 - y) * width_ + x];  // bottom-up
+        const double z_ndc = 2 * d - 1;
+        img.depth[static_cast<size_t>(y) * width_ + x] =
+            d >= 1.0 ? std::numeric_limits<float>::infinity()
+                     : static_cast<float>(2 * far * near / (far + near - z_ndc * (far - near)));
+      }
   }
   return img;
 }

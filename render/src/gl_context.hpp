@@ -27,7 +27,8 @@ class GlContext {
   /// seen from `eye` [m, H] (faces are lit on the side facing it).
   void draw(const Scene& scene, const Eigen::Matrix4f& mvp, const Vec3& eye, const Mesh& mesh);
   /// The framebuffer as a top-row-first RGB image (OSMesa's buffer is bottom-up).
-  Image read_image() const;
+  /// With depth = true also Image::depth, linearised with the clip distances near and far [m].
+  Image read_image(bool depth = false, double near = 0, double far = 0) const;
   const DriverInfo& info() const { return info_; }
 
  private:

@@ -307,6 +307,36 @@ TEST(EyeViews, TexturedPlaneShowsThePngUpright) {
   EXPECT_TRUE(near(at(0.125, -0.1), {255, 255, 0}));  // bottom right
 }
 
+// The optional depth image gives the distance along the line of sight: a wall 1 m ahead of an
+// eye looking straight at it is at 1 m in every pixel it covers (a plane perpendicular to the
+// axis), whatever the pixel's eccentricity; the background is +infinity; an eye adducted 20° (towards
+// the nose) sees the point of the wall on its line of sight at 1/cos 20°.
+TEST(EyeViews, DepthImageIsTheDistanceAlongTheLineOfSight) {
+  constexpr double kDepthTolerance = 1e-4;  // m; 24-bit buffer, resolution 6e-6 m at 1 m
+  const OculomotorModel m = default_model();
+  Scene s;
+  SceneObject wall;
+  wall.type = ShapeType::Plane;
+  wall.plane = Plane{m.p_HEye(Side::Right) + Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), {1.0, 0.4}};
+  s.objects.push_back(wall);
+  RenderOptions o;
+  o.depth = true;
+  auto poses = poses_for(m, {}, {});
+  const Image straight = render_eye_views(s, poses, o)[0];
+  ASSERT_EQ(straight.depth.size(), 320u * 240u);
+  EXPECT_NEAR(straight.depth[120 * 320 + 160], 1.0, kDepthTolerance);
+  EXPECT_NEAR(straight.depth[80 * 320 + 100], 1.0, kDepthTolerance);
+  EXPECT_TRUE(std::isinf(straight.depth[0]));  // corner: beyond the 1 m × 0.4 m wall
+  poses[0] = compute_eye_camera_pose(m, Side::Right, compute_R_OE(Side::Right, {deg_to_rad(20), 0, 0}));
+  const Image turned = render_eye_views(s, poses, o)[0];
+  // The line of sight meets the wall at distance 1/cos 20° from the eye. The axis passes between
+  // pixel columns 159 and 160, and the slanted wall's depth changes by ≈ 7e-4 m per half pixel
+  // there: average the two columns.
+  const double on_axis = 0.5 * (turned.depth[120 * 320 + 159] + turned.depth[120 * 320 + 160]);
+  EXPECT_NEAR(on_axis, 1.0 / std::cos(deg_to_rad(20)), kDepthTolerance);
+  EXPECT_TRUE(render_eye_views(s, poses)[0].depth.empty());
+}
+
 long resident_kib() {
   std::ifstream f("/proc/self/statm");
   long size = 0, resident = 0;

@@ -31,11 +31,15 @@ struct DriverInfo {
 DriverInfo render_driver_info();
 
 /// An 8-bit RGB image, rows top first (row 0 is the top of the picture), no padding:
-/// pixel (x, y) is rgb[3·(y·width + x) + c].
+/// pixel (x, y) is rgb[3·(y·width + x) + c]. `depth` is empty unless RenderOptions::depth was
+/// set; then depth[y·width + x] is the distance [m] of the surface seen at that pixel along the
+/// camera's optical axis (the line of sight; not the ray length), +infinity where only
+/// background is seen. 24-bit depth buffer: resolution ≈ z²/(near_clip·2²⁴), 6 µm at 1 m.
 struct Image {
   int width = 0;
   int height = 0;
   std::vector<std::uint8_t> rgb;
+  std::vector<float> depth;
 };
 
 /// One eye camera: a pinhole at the globe centre p_HEye [m, H] whose optical axis is the eye's
@@ -60,6 +64,7 @@ struct RenderOptions {
   double horizontal_fov = 1.0471975511965976;  ///< full horizontal field of view [rad], in (0, π); default 60°
   double near_clip = 0.01;  ///< [m] nearest distance drawn
   double far_clip = 100;    ///< [m] farthest distance drawn
+  bool depth = false;       ///< also return Image::depth
 };
 
 /// Both eyes' images of `scene`: index 0 the right eye, 1 the left (Side order). A pinhole
