@@ -337,6 +337,31 @@ TEST(EyeViews, DepthImageIsTheDistanceAlongTheLineOfSight) {
   EXPECT_TRUE(render_eye_views(s, poses)[0].depth.empty());
 }
 
+// One context per thread: two threads rendering at once get the same pixels as one thread alone
+// (llvmpipe is deterministic), and neither disturbs the other's framebuffer size.
+TEST(EyeViews, TwoThreadsRenderTheSameImagesAtOnce) {
+  const OculomotorModel m = default_model();
+  const Scene room = load_scene("room");
+  const auto poses = poses_for(m, {deg_to_rad(-8), deg_to_rad(4), deg_to_rad(2)}, {deg_to_rad(8), deg_to_rad(4), 0});
+  RenderOptions small;
+  RenderOptions big;
+  big.width = 200;
+  big.height = 100;
+  const auto ref_small = render_eye_views(room, poses, small);
+  const auto ref_big = render_eye_views(room, poses, big);
+  bool same_small = true, same_big = true;
+  std::thread a([&] {
+    for (int i = 0; i < 20; ++i) same_small = same_small && render_eye_views(room, poses, small)[1].rgb == ref_small[1].rgb;
+  });
+  std::thread b([&] {
+    for (int i = 0; i < 20; ++i) same_big = same_big && render_eye_views(room, poses, big)[0].rgb == ref_big[0].rgb;
+  });
+  a.join();
+  b.join();
+  EXPECT_TRUE(same_small);
+  EXPECT_TRUE(same_big);
+}
+
 long resident_kib() {
   std::ifstream f("/proc/self/statm");
   long size = 0, resident = 0;
