@@ -61,7 +61,7 @@ EyeCameraPose compute_eye_camera_pose(const Vec3& p_HEye, Side side, const FickA
 struct RenderOptions {
   int width = 320;    ///< pixels, in [1, 4096]
   int height = 240;   ///< pixels, in [1, 4096]
-  double horizontal_fov = 1.0471975511965976;  ///< full horizontal field of view [rad], in (0, π); default 60°
+  double horizontal_fov = 1.0471975511965976;  ///< full horizontal field of view [rad], in [0.001, 3.1]; default 60°
   double near_clip = 0.01;  ///< [m] nearest distance drawn
   double far_clip = 100;    ///< [m] farthest distance drawn
   bool depth = false;       ///< also return Image::depth
@@ -74,7 +74,9 @@ struct RenderOptions {
 /// anti-aliasing, so an unlit object keeps its exact colour. Throws InputError naming the
 /// option ("width", "horizontal_fov", …) for bad options, std::invalid_argument for a pose whose
 /// R_HE is not a rotation, std::runtime_error if no GL context can be made.
-/// Cost: ≈ 1–2 ms per eye at 320×240 on llvmpipe (docs/benchmarks.md §Issue 13).
+/// Rebuilds the scene's triangles on every call (≈ 80 µs for the room), so a Scene may change
+/// between frames. Cost: ≈ 4–5 ms per pair at 320×240, 8–11 ms at 640×480 on llvmpipe
+/// (docs/benchmarks.md §Rendering (issue 13)).
 std::array<Image, 2> render_eye_views(const Scene& scene, const std::array<EyeCameraPose, 2>& poses,
                                       const RenderOptions& options = {});
 
