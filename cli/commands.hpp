@@ -17,5 +17,6 @@ int run_hess(const Argv& args);
 int run_simulate(const Argv& args);
 int run_report(const Argv& args);
 int run_export(const Argv& args);
+int run_render(const Argv& args);
 
 }  // namespace eyesim::cli

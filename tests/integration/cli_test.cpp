@@ -1179,3 +1179,48 @@ TEST(CliService, SimulateStepsRejectsUnknownKeysAndNonBooleanRamp) {
   EXPECT_EQ(ok.code, 0) << ok.err;
   std::remove(path.c_str());
 }
+
+namespace {
+
+// eyesim render writes one PNG, both eyes side by side (left eye on the left), of the size asked.
+TEST(CliRender, WritesBothEyesSideBySideAsPng) {
+  const std::string path = ::testing::TempDir() + "render_" + std::to_string(getpid()) + ".png";
+  const CliRun r = run("render --gaze 10,-5 --scene hess-screen --size 64x48 -o " + path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("pipe"), std::string::npos) << r.out;  // names the driver
+  std::ifstream f(path, std::ios::binary);
+  std::string png((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  ASSERT_GT(png.size(), 24u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  const auto be32 = [&](size_t at) {
+    return (unsigned(static_cast<unsigned char>(png[at])) << 24) | (unsigned(static_cast<unsigned char>(png[at + 1])) << 16) |
+           (unsigned(static_cast<unsigned char>(png[at + 2])) << 8) | unsigned(static_cast<unsigned char>(png[at + 3]));
+  };
+  EXPECT_EQ(be32(16), 128u);  // IHDR width: two 64-pixel eyes
+  EXPECT_EQ(be32(20), 48u);
+  std::remove(path.c_str());
+}
+
+// Bad input exits 2 naming the argument or the scene's JSON path, and writes nothing.
+TEST(CliRender, BadInputExitsTwoAndWritesNothing) {
+  const std::string path = ::testing::TempDir() + "render_bad_" + std::to_string(getpid()) + ".png";
+  const std::string scene = ::testing::TempDir() + "render_bad_scene_" + std::to_string(getpid()) + ".json";
+  std::ofstream(scene) << R"({"schema": "eyesim.scene/1", "name": "b", "objects": [{"type": "sphere", "center": [0, 1, 0], "radius": 0}]})";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"render --gaze 10 -o " + path, "--gaze"},
+      {"render --gaze 0,90 -o " + path, "--gaze"},
+      {"render --gaze 0,0", "-o"},
+      {"render --gaze 0,0 --size 10x10 -o " + path, "--size"},
+      {"render --gaze 0,0 --fov 180 -o " + path, "--fov"},
+      {"render --gaze 0,0 --scene no-such-scene -o " + path, "--scene no-such-scene"},
+      {"render --gaze 0,0 --scene " + scene + " -o " + path, scene + ":/objects/0/radius"}};
+  for (const auto& [args, names] : cases) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find(names), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(std::ifstream(path).good()) << args;
+  }
+  std::remove(scene.c_str());
+}
+
+}  // namespace
