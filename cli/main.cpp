@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "eyesim/engine/errors.hpp"
 #include "eyesim/engine/version.hpp"
+#include "eyesim/render/eye_views.hpp"
 
 namespace {
 
@@ -38,7 +39,7 @@ void print_help() {
       eyesim::version_string());
   for (const Command& c : kCommands) std::printf("  %-14s %s\n", c.name, c.summary);
   std::printf(
-      "\nOptions:\n  --help      this text\n  --version   print the version\n\n"
+      "\nOptions:\n  --help      this text\n  --version   print the version (--version --verbose: also the renderer's GL driver)\n\n"
       "Exit codes: 0 success, 1 computation failed, 2 bad usage or input.\n");
 }
 
@@ -52,6 +53,17 @@ int main(int argc, char** argv) {
   }
   if (args[0] == "--version") {
     std::printf("eyesim %s\n", eyesim::version_string());
+    if (args.size() > 1 && args[1] == "--verbose") {
+      // The renderer's GL driver (docs/render.md §Driver): creating the context is the check.
+      try {
+        const eyesim::render::DriverInfo d = eyesim::render::render_driver_info();
+        std::printf("renderer: OSMesa, %s context, GL %s, GLSL %s, %s (%s)\n", d.core_profile ? "core-profile" : "legacy",
+                    d.gl_version.c_str(), d.glsl_version.c_str(), d.gl_renderer.c_str(), d.gl_vendor.c_str());
+      } catch (const std::exception& e) {
+        std::printf("renderer: unavailable: %s\n", e.what());
+        return 1;
+      }
+    }
     return 0;
   }
   for (const Command& c : kCommands) {

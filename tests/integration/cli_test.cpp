@@ -51,7 +51,12 @@ TEST(Cli, HelpAndVersion) {
   const CliRun version = run("--version");
   EXPECT_EQ(version.code, 0);
   EXPECT_EQ(version.out.rfind("eyesim ", 0), 0u);
-  for (const char* cmd : {"statics", "model", "validate", "export"}) {
+  // --verbose names the renderer's GL driver (OSMesa: llvmpipe or softpipe) and its GL version.
+  const CliRun verbose = run("--version --verbose");
+  EXPECT_EQ(verbose.code, 0) << verbose.err;
+  EXPECT_NE(verbose.out.find("renderer: OSMesa"), std::string::npos) << verbose.out;
+  EXPECT_NE(verbose.out.find("pipe"), std::string::npos) << verbose.out;
+  for (const char* cmd : {"statics", "model", "validate", "export", "render"}) {
     const CliRun r = run(std::string(cmd) + " --help");
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage: eyesim"), std::string::npos) << cmd;
