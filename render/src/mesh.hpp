@@ -1,0 +1,30 @@
+#pragma once
+// Triangle soup of a scene in H (render/src only): per vertex position [m], unit normal, linear
+// RGB colour, an unlit flag and texture coordinates (s, t), kFloatsPerVertex floats,
+// counter-clockwise seen from outside; split into batches of one texture each.
+#include <memory>
+#include <vector>
+
+#include "eyesim/render/scene.hpp"
+
+namespace eyesim::render::detail {
+
+inline constexpr int kFloatsPerVertex = 12;
+
+/// Consecutive vertices drawn with one texture (null: untextured).
+struct Batch {
+  int first = 0, count = 0;
+  std::shared_ptr<const Texture> texture;
+};
+
+struct Mesh {
+  std::vector<float> vertices;
+  std::vector<Batch> batches;
+  int vertex_count() const { return static_cast<int>(vertices.size() / kFloatsPerVertex); }
+};
+
+/// Replaces `out`'s contents with the triangles of every object and the fixation target (its
+/// capacity is kept, so a reused Mesh does not allocate once warm).
+void build_scene_mesh(const Scene& scene, Mesh& out);
+
+}  // namespace eyesim::render::detail
