@@ -51,11 +51,7 @@ int run_render(const Argv& argv) {
     return 0;
   }
   if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
-  const auto gaze_text = args.value("--gaze");
-  if (!gaze_text) throw InputError("--gaze", "is required (AZ,EL in degrees, e.g. --gaze 15,-10)");
-  const auto gaze_deg = parse_number_list(*gaze_text, 2, "--gaze");
-  for (double g : gaze_deg)
-    if (std::abs(g) > 60) throw InputError("--gaze", "angles must be within ±60 degrees");
+  const GazeDirection gaze = parse_gaze_option(args);
   const auto out = args.value("-o");
   if (!out || out->empty()) throw InputError("-o", "is required (the PNG file to write)");
   render::RenderOptions options;
@@ -72,7 +68,6 @@ int run_render(const Argv& argv) {
   }
   const OculomotorModel model = load_model_option(args);
 
-  const GazeDirection gaze{units::deg_to_rad(gaze_deg[0]), units::deg_to_rad(gaze_deg[1])};
   std::array<render::EyeCameraPose, 2> poses;
   for (const Side side : {Side::Right, Side::Left}) {
     const FickAngles q = fick_from_gaze(side, gaze, 0);
@@ -93,7 +88,7 @@ int run_render(const Argv& argv) {
   render::write_png_file(*out, pair);
   const render::DriverInfo d = render::render_driver_info();
   std::printf("wrote %s: scene %s, gaze az %+.1f el %+.1f deg, left | right eye, %dx%d each (%s, %s)\n", out->c_str(),
-              scene.name.c_str(), gaze_deg[0], gaze_deg[1], options.width, options.height, d.gl_renderer.c_str(),
+              scene.name.c_str(), units::rad_to_deg(gaze.az), units::rad_to_deg(gaze.el), options.width, options.height, d.gl_renderer.c_str(),
               d.gl_version.c_str());
   return 0;
 }

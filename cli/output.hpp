@@ -25,6 +25,8 @@ MuscleActivations parse_muscle_values(const std::string& text, const std::string
 
 /// Exactly `count` comma-separated finite numbers.
 std::vector<double> parse_number_list(const std::string& text, size_t count, const std::string& option);
+/// The required `--gaze AZ,EL` option (degrees, each within ±60) as a head-frame direction [rad].
+GazeDirection parse_gaze_option(const Args& args);
 
 /// The model named by --model (built-in name or file), default model if absent.
 OculomotorModel load_model_option(const Args& args);
