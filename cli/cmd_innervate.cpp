@@ -63,7 +63,7 @@ InnervationOptions parse_law(const Args& args) {
   return opt;
 }
 
-nlohmann::json innervation_json(const OculomotorModel& model, Side side, const GazeDirection& gaze,
+nlohmann::json innervation_json(const OculomotorModel& model, Side side, const std::array<double, 2>& gaze_deg,
                                 const std::string& torsion, const InnervationOptions& opt, const InnervationResult& r) {
   const GazeDirection achieved = gaze_from_fick(side, r.pose);
   nlohmann::json acts = nlohmann::json::object(), tens = nlohmann::json::object();
@@ -77,7 +77,7 @@ nlohmann::json innervation_json(const OculomotorModel& model, Side side, const G
                       {"status", std::string(status_name(r.status))},
                       {"objective", std::string(objective_name(opt.objective))},
                       {"torsion_rule", torsion},
-                      {"target", {{"az", units::rad_to_deg(gaze.az)}, {"el", units::rad_to_deg(gaze.el)}, {"t", td.t}, {"h", td.h}, {"v", td.v}}},
+                      {"target", {{"az", gaze_deg[0]}, {"el", gaze_deg[1]}, {"t", td.t}, {"h", td.h}, {"v", td.v}}},
                       {"pose",
                        {{"h", pd.h}, {"v", pd.v}, {"t", pd.t}, {"az", units::rad_to_deg(achieved.az)},
                         {"el", units::rad_to_deg(achieved.el)}}},
@@ -129,7 +129,8 @@ int run_innervate(const Argv& argv) {
     return 0;
   }
   if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
-  const GazeDirection gaze = parse_gaze_option(args);
+  const std::array<double, 2> gaze_deg = parse_gaze_option_deg(args);
+  const GazeDirection gaze{units::deg_to_rad(gaze_deg[0]), units::deg_to_rad(gaze_deg[1])};
   const Side side = parse_side_option(args, false);
 
   const InnervationOptions opt = parse_law(args);
@@ -147,7 +148,7 @@ int run_innervate(const Argv& argv) {
 
   const InnervationResult r = with_option_names({{"tonic_level", "--tonic"}, {"solver", "--solver"}},
                                                 [&] { return innervate_gaze(eye, gaze, rule, opt, fixed_t); });
-  const nlohmann::json j = innervation_json(model, side, gaze, torsion, opt, r);
+  const nlohmann::json j = innervation_json(model, side, gaze_deg, torsion, opt, r);
   require_finite_json(j);
   if (args.flag("--json")) std::printf("%s\n", j.dump(2).c_str());
   else print_innervation(model, side, torsion, opt, r);

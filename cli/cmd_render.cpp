@@ -51,7 +51,8 @@ int run_render(const Argv& argv) {
     return 0;
   }
   if (!args.positionals().empty()) throw InputError(args.positionals()[0], "unexpected argument");
-  const GazeDirection gaze = parse_gaze_option(args);
+  const std::array<double, 2> gaze_deg = parse_gaze_option_deg(args);
+  const GazeDirection gaze{units::deg_to_rad(gaze_deg[0]), units::deg_to_rad(gaze_deg[1])};
   const auto out = args.value("-o");
   if (!out || out->empty()) throw InputError("-o", "is required (the PNG file to write)");
   render::RenderOptions options;
@@ -88,7 +89,7 @@ int run_render(const Argv& argv) {
   render::write_png_file(*out, pair);
   const render::DriverInfo d = render::render_driver_info();
   std::printf("wrote %s: scene %s, gaze az %+.1f el %+.1f deg, left | right eye, %dx%d each (%s, %s)\n", out->c_str(),
-              scene.name.c_str(), units::rad_to_deg(gaze.az), units::rad_to_deg(gaze.el), options.width, options.height, d.gl_renderer.c_str(),
+              scene.name.c_str(), gaze_deg[0], gaze_deg[1], options.width, options.height, d.gl_renderer.c_str(),
               d.gl_version.c_str());
   return 0;
 }

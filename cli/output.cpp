@@ -135,13 +135,13 @@ std::string fixed(double x, int decimals) {
 }  // namespace eyesim::cli
 
 namespace eyesim::cli {
-GazeDirection parse_gaze_option(const Args& args) {
+std::array<double, 2> parse_gaze_option_deg(const Args& args) {
   const auto text = args.value("--gaze");
   if (!text) throw InputError("--gaze", "is required (AZ,EL in degrees, e.g. --gaze 15,-10)");
   const auto deg = parse_number_list(*text, 2, "--gaze");
   for (double g : deg)
     if (std::abs(g) > 60) throw InputError("--gaze", "angles must be within ±60 degrees");
-  return {units::deg_to_rad(deg[0]), units::deg_to_rad(deg[1])};
+  return {deg[0], deg[1]};
 }
 
 std::string read_text_file(const std::string& path, const std::string& option) {

@@ -1,6 +1,7 @@
 #pragma once
 // Conversions shared by the subcommands: parsing activation lists, loading the --model, and the
 // JSON/text forms of engine results in clinical units (mm, g, deg).
+#include <array>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -25,8 +26,8 @@ MuscleActivations parse_muscle_values(const std::string& text, const std::string
 
 /// Exactly `count` comma-separated finite numbers.
 std::vector<double> parse_number_list(const std::string& text, size_t count, const std::string& option);
-/// The required `--gaze AZ,EL` option (degrees, each within ±60) as a head-frame direction [rad].
-GazeDirection parse_gaze_option(const Args& args);
+/// The required `--gaze AZ,EL` option: {az, el} in degrees as typed (each within ±60), head frame.
+std::array<double, 2> parse_gaze_option_deg(const Args& args);
 
 /// The model named by --model (built-in name or file), default model if absent.
 OculomotorModel load_model_option(const Args& args);
