@@ -419,28 +419,15 @@ std::string patient_to_json(const Patient& p) {
 
 void save_patient_file(const std::string& path, const Patient& p) { write_file_atomically(path, patient_to_json(p)); }
 
-std::vector<std::string> builtin_patient_ids() {
-  std::vector<std::string> ids;
-  for (const auto& f : detail::embedded_patient_files()) ids.emplace_back(f.name);
-  return ids;
-}
+std::vector<std::string> builtin_patient_ids() { return detail::embedded_names(detail::embedded_patient_files()); }
 
 Patient load_patient(const std::string& name_or_path, std::vector<std::string>* warnings) {
-  const bool is_path = name_or_path.find('/') != std::string::npos ||
-                       (name_or_path.size() > 5 && name_or_path.ends_with(".json"));
-  if (!is_path) {
-    for (const auto& f : detail::embedded_patient_files())
-      if (f.name == name_or_path) return parse_patient_json(std::string(f.text), warnings);
-    std::string known;
-    for (const auto& n : builtin_patient_ids()) known += (known.empty() ? "" : ", ") + n;
-    throw InputError(name_or_path, "no such example patient (built-in: " + known + "; or give a path to a .json file)");
-  }
-  std::ifstream in(name_or_path, std::ios::binary);
-  if (!in) throw InputError(name_or_path, "cannot open patient file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  if (!detail::is_file_path(name_or_path))
+    return parse_patient_json(detail::embedded_text(detail::embedded_patient_files(), name_or_path, "example patient"),
+                              warnings);
+  const std::string text = detail::read_file_text(name_or_path, "patient");
   try {
-    return parse_patient_json(ss.str(), warnings);
+    return parse_patient_json(text, warnings);
   } catch (const InputError& e) {
     throw InputError(name_or_path + ":" + e.where(), e.reason());
   }

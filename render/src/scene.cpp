@@ -191,27 +191,14 @@ Scene parse_scene_json(const std::string& text, const std::string& base_dir) {
   return s;
 }
 
-std::vector<std::string> builtin_scene_names() {
-  std::vector<std::string> names;
-  for (const auto& f : detail::embedded_scene_files()) names.emplace_back(f.name);
-  return names;
-}
+std::vector<std::string> builtin_scene_names() { return detail::embedded_names(detail::embedded_scene_files()); }
 
 Scene load_scene(const std::string& name_or_path) {
-  const bool is_path = name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".json");
-  if (!is_path) {
-    for (const auto& f : detail::embedded_scene_files())
-      if (f.name == name_or_path) return parse_scene_json(std::string(f.text));
-    std::string known;
-    for (const auto& n : builtin_scene_names()) known += (known.empty() ? "" : ", ") + n;
-    throw InputError(name_or_path, "no such built-in scene (built-in: " + known + "; or give a path to a .json file)");
-  }
-  std::ifstream in(name_or_path, std::ios::binary);
-  if (!in) throw InputError(name_or_path, "cannot open scene file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  if (!detail::is_file_path(name_or_path))
+    return parse_scene_json(detail::embedded_text(detail::embedded_scene_files(), name_or_path, "built-in scene"));
+  const std::string text = detail::read_file_text(name_or_path, "scene");
   try {
-    return parse_scene_json(ss.str(), std::filesystem::path(name_or_path).parent_path().string());
+    return parse_scene_json(text, std::filesystem::path(name_or_path).parent_path().string());
   } catch (const InputError& e) {
     throw InputError(name_or_path + ":" + e.where(), e.reason());
   }

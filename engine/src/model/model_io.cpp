@@ -267,18 +267,10 @@ OculomotorModel parse_model_json(std::string_view text, const std::string& sourc
 }
 
 OculomotorModel load_model_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open model file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_model_json(ss.str(), path);
+  return parse_model_json(detail::read_file_text(path, "model"), path);
 }
 
-std::vector<std::string> builtin_model_names() {
-  std::vector<std::string> names;
-  for (const auto& f : detail::embedded_model_files()) names.emplace_back(f.name);
-  return names;
-}
+std::vector<std::string> builtin_model_names() { return detail::embedded_names(detail::embedded_model_files()); }
 
 const char* default_model_name() { return "openeyesim-2016"; }
 
