@@ -335,12 +335,7 @@ ordered eye_json(const EyeSpec& e) {
 }  // namespace
 
 Patient parse_patient_json(const std::string& text, std::vector<std::string>* warnings) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError("/", std::string("not valid JSON: ") + e.what());
-  }
+  const json doc = detail::parse_json_or_throw(text, "/");
   const JsonObject top(doc, "", PathStyle::Pointer);
   top.allow_only({"schema", "id", "name", "notes", "model", "ipd_mm", "eyes", "scenarios", "measured"});
   const std::string schema = top.string("schema");

@@ -154,12 +154,7 @@ SceneObject read_object(const JsonObject& o, const std::string& base_dir) {
 }  // namespace
 
 Scene parse_scene_json(const std::string& text, const std::string& base_dir) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError("/", std::string("not valid JSON: ") + e.what());
-  }
+  const json doc = detail::parse_json_or_throw(text, "/");
   const JsonObject top(doc, "", PathStyle::Pointer);
   top.allow_only({"schema", "name", "description", "background", "light", "fixation_target", "objects"});
   const std::string schema = top.string("schema");

@@ -104,12 +104,7 @@ std::string fmt_mm(double m) { return JsonObject::fmt(units::m_to_mm(m)) + " mm"
 }  // namespace
 
 OculomotorModel parse_model_json(std::string_view text, const std::string& source) {
-  json doc;
-  try {
-    doc = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    throw InputError(source, std::string("not valid JSON: ") + e.what());
-  }
+  const json doc = detail::parse_json_or_throw(text, source);
   const JsonObject top(doc, "");
   top.allow_only({"schema", "name", "description", "source", "frame", "interpupillary_distance_mm",
                   "globe", "orbital_tissue", "activation_dynamics", "max_shortening_speed_at_globe_deg_s",

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <set>
 #include <string>
+#include <string_view>
 
 #include "eyesim/engine/errors.hpp"
 #include "eyesim/engine/frames.hpp"
@@ -22,6 +23,15 @@ inline std::string join_path(const std::string& base, const std::string& key, Pa
 }
 inline std::string index_path(const std::string& base, size_t i, PathStyle style) {
   return style == PathStyle::Pointer ? base + "/" + std::to_string(i) : base + "[" + std::to_string(i) + "]";
+}
+
+/// The JSON document in `text`, or InputError(where, "not valid JSON: <parser's message>").
+inline nlohmann::json parse_json_or_throw(std::string_view text, const std::string& where) {
+  try {
+    return nlohmann::json::parse(text.begin(), text.end());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(where, std::string("not valid JSON: ") + e.what());
+  }
 }
 
 class JsonObject {
