@@ -82,33 +82,41 @@ std::optional<std::array<double, 2>> project_anatomy_point(const AnatomyOptions&
 namespace {
 
 // Draws the anatomy into the thread's context; the framebuffer holds the picture afterwards.
-detail::GlContext& draw_anatomy(const std::array<AnatomyEye, 2>& eyes, const AnatomyOptions& options) {
+void check_request(const std::array<AnatomyEye, 2>& eyes, const AnatomyOptions& options) {
   check_options(options);
   check_eye(eyes[0], 0);
   check_eye(eyes[1], 1);
+}
+
+// Draws into gl; the request must have passed check_request.
+void draw_anatomy(detail::GlContext& gl, const std::array<AnatomyEye, 2>& eyes, const AnatomyOptions& options) {
   const CameraFrame f = camera_frame(options.camera);
   Scene lighting;
   lighting.background = kBackground;
   // A key light from behind the camera, above and to its left.
   lighting.light.direction = -(-f.forward + 0.6 * f.up - 0.4 * f.right).normalized();
   lighting.light.ambient = 0.3;
-  detail::GlContext& gl = detail::thread_gl_context();
   gl.make_current(options.width, options.height);
   detail::Mesh& mesh = gl.scratch_mesh();
   detail::build_anatomy_mesh(eyes, options.color_by_tension, mesh);
   gl.upload(mesh);
   gl.draw(lighting, view_projection(options), f.position, mesh);
-  return gl;
 }
 
 }  // namespace
 
 Image render_anatomy_view(const std::array<AnatomyEye, 2>& eyes, const AnatomyOptions& options) {
-  return draw_anatomy(eyes, options).read_image();
+  check_request(eyes, options);
+  const detail::GlContextLease gl;
+  draw_anatomy(*gl, eyes, options);
+  return gl->read_image();
 }
 
 std::string render_anatomy_png(const std::array<AnatomyEye, 2>& eyes, const AnatomyOptions& options) {
-  return draw_anatomy(eyes, options).encode_png();
+  check_request(eyes, options);
+  const detail::GlContextLease gl;
+  draw_anatomy(*gl, eyes, options);
+  return gl->encode_png();
 }
 
 }  // namespace eyesim::render

@@ -67,7 +67,8 @@ std::array<Image, 2> render_eye_views(const Scene& scene, const std::array<EyeCa
   check_options(options);
   check_pose(poses[0], 0);
   check_pose(poses[1], 1);
-  detail::GlContext& gl = detail::thread_gl_context();
+  const detail::GlContextLease lease;
+  detail::GlContext& gl = *lease;
   gl.make_current(options.width, options.height);
   detail::Mesh& mesh = gl.scratch_mesh();
   detail::build_scene_mesh(scene, mesh);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -129,13 +130,10 @@ struct GlContext::Impl {
   bool initialised = false;
 };
 
-GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
+GlContext::GlContext(bool legacy_only) : impl_(std::make_unique<Impl>()), legacy_only_(legacy_only) {
   const int core_attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
                               OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                               OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-  // EYESIM_GL_CONTEXT=legacy skips the core-profile attempt (driver debugging; docs/render.md).
-  const char* want = std::getenv("EYESIM_GL_CONTEXT");
-  const bool legacy_only = want && std::string(want) == "legacy";
   if (!legacy_only) impl_->ctx = OSMesaCreateContextAttribs(core_attribs, nullptr);
   info_.core_profile = impl_->ctx != nullptr;
   if (!impl_->ctx) impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
@@ -288,19 +286,78 @@ GLuint GlContext::Impl::texture_for(const std::shared_ptr<const Texture>& t) {
   return id;
 }
 
-GlContext& thread_gl_context() {
-  thread_local GlContext context;
-  return context;
+void GlContext::release_current() {
+  if (OSMesaGetCurrentContext() == impl_->ctx) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+}
+
+namespace {
+// The pool. Contexts are never destroyed (they live as long as the process, like the driver's
+// own state): their number is the peak of concurrent frames, bounded by the caller's threads (the
+// server's compute gate, a batch's --jobs). A thread prefers the context it had last (its
+// framebuffer has the size it last drew). A lease ends by unbinding its context from the thread:
+// Mesa flushes a thread's previous context when the thread binds another, which must not touch a
+// context another thread is drawing with now.
+struct Pool {
+  std::mutex mutex;
+  std::vector<std::unique_ptr<GlContext>> all;
+  std::vector<GlContext*> free;
+};
+Pool& pool() {
+  static Pool* p = new Pool;  // never destroyed: a context must outlive every thread that may still release one
+  return *p;
+}
+thread_local GlContext* last_context = nullptr;
+}  // namespace
+
+GlContextLease::GlContextLease() : context_(nullptr) {
+  // EYESIM_GL_CONTEXT=legacy skips the core-profile attempt (driver debugging; docs/render.md).
+  const char* want = std::getenv("EYESIM_GL_CONTEXT");
+  const bool legacy_only = want && std::string(want) == "legacy";
+  Pool& p = pool();
+  {
+    const std::lock_guard<std::mutex> lock(p.mutex);
+    // This thread's last context if it is free and of the wanted kind, else the most recently freed one.
+    std::ptrdiff_t pick = -1;
+    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(p.free.size()); ++i) {
+      if (p.free[i]->legacy_only() != legacy_only) continue;
+      pick = i;
+      if (p.free[i] == last_context) break;
+    }
+    if (pick >= 0) {
+      context_ = p.free[pick];
+      p.free.erase(p.free.begin() + pick);
+    }
+  }
+  if (!context_) {
+    auto fresh = std::make_unique<GlContext>(legacy_only);  // outside the lock: creating a context takes ~20 ms
+    const std::lock_guard<std::mutex> lock(p.mutex);
+    p.all.push_back(std::move(fresh));
+    context_ = p.all.back().get();
+  }
+  last_context = context_;
+}
+
+GlContextLease::~GlContextLease() {
+  context_->release_current();
+  Pool& p = pool();
+  const std::lock_guard<std::mutex> lock(p.mutex);
+  p.free.push_back(context_);
 }
 
 }  // namespace eyesim::render::detail
 
 namespace eyesim::render {
+int render_context_count() {
+  detail::Pool& p = detail::pool();
+  const std::lock_guard<std::mutex> lock(p.mutex);
+  return static_cast<int>(p.all.size());
+}
+
 DriverInfo render_driver_info() {
-  detail::GlContext& gl = detail::thread_gl_context();
+  const detail::GlContextLease gl;
   // Only a context that has never been current is made current (1×1) to query it: resizing the
-  // framebuffer of a thread that renders would cost its next frame a reallocation.
-  if (gl.info().gl_version.empty()) gl.make_current(1, 1);
-  return gl.info();
+  // framebuffer of a context that renders would cost its next frame a reallocation.
+  if (gl->info().gl_version.empty()) gl->make_current(1, 1);
+  return gl->info();
 }
 }  // namespace eyesim::render

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <optional>
 #include <thread>
+#include <vector>
 #include <unistd.h>
 
 #include "eyesim/engine/model_io.hpp"
@@ -337,8 +338,8 @@ TEST(EyeViews, DepthImageIsTheDistanceAlongTheLineOfSight) {
   EXPECT_TRUE(render_eye_views(s, poses)[0].depth.empty());
 }
 
-// One context per thread: two threads rendering at once get the same pixels as one thread alone
-// (llvmpipe is deterministic), and neither disturbs the other's framebuffer size.
+// Each frame in flight has its own context: two threads rendering at once get the same pixels as
+// one thread alone (llvmpipe is deterministic), and neither disturbs the other's framebuffer size.
 TEST(EyeViews, TwoThreadsRenderTheSameImagesAtOnce) {
   const OculomotorModel m = default_model();
   const Scene room = load_scene("room");
@@ -360,6 +361,33 @@ TEST(EyeViews, TwoThreadsRenderTheSameImagesAtOnce) {
   b.join();
   EXPECT_TRUE(same_small);
   EXPECT_TRUE(same_big);
+}
+
+// A server's worker threads take turns: a thread that renders after another has finished uses the
+// context that one left (no new context, ~20 ms each, per thread), and the images are unchanged;
+// only frames drawn at the same time need a context each.
+TEST(EyeViews, ThreadsTakingTurnsShareOneContext) {
+  const OculomotorModel m = default_model();
+  const Scene room = load_scene("room");
+  const auto poses = poses_for(m, {deg_to_rad(6), deg_to_rad(-4), 0}, {});
+  const auto ref = render_eye_views(room, poses);
+  const int contexts = render_context_count();
+  EXPECT_GE(contexts, 1);
+  for (int i = 0; i < 6; ++i) {
+    std::array<Image, 2> img;
+    std::thread t([&] { img = render_eye_views(room, poses); });
+    t.join();
+    EXPECT_EQ(img[0].rgb, ref[0].rgb) << "thread " << i;
+    EXPECT_EQ(img[1].rgb, ref[1].rgb) << "thread " << i;
+  }
+  EXPECT_EQ(render_context_count(), contexts);
+  std::vector<std::thread> at_once;
+  for (int i = 0; i < 3; ++i)
+    at_once.emplace_back([&] {
+      for (int k = 0; k < 5; ++k) (void)render_eye_views(room, poses);
+    });
+  for (auto& t : at_once) t.join();
+  EXPECT_LE(render_context_count(), contexts + 3);
 }
 
 long resident_kib() {

@@ -17,7 +17,7 @@
 
 namespace eyesim::render {
 
-/// What the GL driver of this thread's context is.
+/// What the GL driver of the renderer's contexts is.
 struct DriverInfo {
   std::string gl_version;    ///< GL_VERSION, e.g. "4.5 (Core Profile) Mesa 22.3.6"
   std::string gl_renderer;   ///< GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
@@ -26,9 +26,15 @@ struct DriverInfo {
   bool core_profile = false; ///< true when OSMesaCreateContextAttribs gave a core-profile context
 };
 
-/// The driver of the calling thread's context (creating it if needed). Throws std::runtime_error
-/// if OSMesa cannot create any context (no usable Mesa on the machine).
+/// The driver of a context of the renderer's pool (creating one if none exists; with
+/// EYESIM_GL_CONTEXT=legacy one of the legacy contexts). Throws std::runtime_error if OSMesa cannot
+/// create any context (no usable Mesa on the machine).
 DriverInfo render_driver_info();
+
+/// How many GL contexts the process has created. Renders share a pool of contexts: a frame leases a
+/// free one, so the count is the most frames ever drawn at the same time (plus one per kind when
+/// EYESIM_GL_CONTEXT switches between core and legacy), not the number of threads that rendered.
+int render_context_count();
 
 /// An 8-bit RGB image, rows top first (row 0 is the top of the picture), no padding:
 /// pixel (x, y) is rgb[3·(y·width + x) + c]. `depth` is empty unless RenderOptions::depth was
