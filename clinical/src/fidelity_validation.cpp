@@ -74,14 +74,26 @@ void vi_palsy_rows(std::vector<ValidationRow>& rows, double severity, const std:
                                       what + ": ET in 30 deg right gaze minus the larger of 30 deg up/down", "PD",
                                       right - max_or_nan(up, down), 0, "a VI palsy is worst in ipsilateral gaze",
                                       "check: > 0"));
-  double vd = 0;
+  // Pihlblad & Demer 2014 (J AAPOS 18:235-240; 79 unilateral isolated abducens palsies): of the
+  // cases with a hypertropia, the greatest hypertropia in lateral or central gaze was 5.0 +- 2.3 PD
+  // (range 1-8) on routine examination (alternate cover, Krimsky) and 5.8 +- 4.2 PD (range 2-24) on
+  // Hess screen testing, whose oblique positions the routine figure does not include. So two rows:
+  // the chart's central and lateral targets (elevation 0) against the first, the whole chart against
+  // the second; either eye fixing. A point that did not converge is NaN and fails its row.
+  double vd_lateral = 0, vd_chart = 0;
   for (const HessTarget& t : default_hess_targets())
     for (Side f : {Side::Left, Side::Right}) {
       const HessPoint p = point(e, f, units::rad_to_deg(t.target.az), units::rad_to_deg(t.target.el));
-      if (p.converged) vd = std::max(vd, std::abs(rad_to_pd(p.vd)));
+      const double v = std::abs(rad_to_pd(p.vd));
+      vd_chart = max_or_nan(vd_chart, v);
+      if (t.target.el == 0) vd_lateral = max_or_nan(vd_lateral, v);
     }
-  rows.push_back(band("hess." + tag + "_vi.hypertropia", what + ": largest vertical deviation over the chart", "PD", vd, 0,
-                      8, "Pihlblad 2014: 5.0 +- 2.3 PD in VI palsy (band 0-8 PD)"));
+  rows.push_back(band("hess." + tag + "_vi.hypertropia", what + ": largest vertical deviation in central and lateral gaze",
+                      "PD", vd_lateral, 0, 8,
+                      "Pihlblad 2014: greatest HT in lateral or central gaze 5.0 +- 2.3 PD, range 1-8 (band 0-8 PD)"));
+  rows.push_back(band("hess." + tag + "_vi.hypertropia_chart", what + ": largest vertical deviation over the whole chart",
+                      "PD", vd_chart, 0, 24,
+                      "Pihlblad 2014: greatest HT on Hess screen testing 5.8 +- 4.2 PD, range 2-24 (band 0-24 PD)"));
 }
 
 }  // namespace

@@ -66,15 +66,16 @@ void expect_pass(const std::map<std::string, ValidationRow>& rows, const std::se
 
 // The lti law alone (fixed pulleys, the built-in tissue viscosity): the SO palsy's V pattern, the
 // comitant MR recession dose and the 5 deg saccade's peak come into their bands; Listing targets
-// go out of reach, the complete VI palsy's hypertropia leaves its band and the plant time constant
-// (a calibration row) falls to 0.164 s.
+// go out of reach and the plant time constant (a calibration row) falls to 0.164 s. The complete VI
+// palsy's largest hypertropia (11.6 PD, at an oblique corner of the chart) failed the 0-8 PD band
+// until session 8; that band is Pihlblad's figure for central and lateral gaze, and over the whole
+// chart her Hess-screen figure (range 2-24 PD) applies (docs/validation.md §Clinical fidelity).
 TEST(OptionValidation, LtiLawAtD2) {
   nlohmann::json j = builtin_model_json();
   j["muscle_law"] = lti_d2();
   const auto rows = rows_of(j, "lti_d2");
   expect_pass(rows, {"hess.so.v_pattern", "dose.comitant.mr_recession", "saccade.peak_velocity.5"});
-  EXPECT_EQ(failing(rows), (std::set<std::string>{"innervation.listing_unreachable", "hess.complete_vi.hypertropia",
-                                                  "plant.time_constant"}));
+  EXPECT_EQ(failing(rows), (std::set<std::string>{"innervation.listing_unreachable", "plant.time_constant"}));
 }
 
 // Both options: coordinated pulleys and the lti law at D2, with the tissue viscosity re-bisected
