@@ -97,13 +97,15 @@ TEST(OptionValidation, CoordinatedPulleysWithLtiLawAtD2) {
 // pulleys and the lti law's exponential passive curve (D2-E), the chronic VI palsy after MR
 // recession + Hummelsheim stretches the transposed SR and IR to l~ 1.16 and the moving-pulley
 // statics stop at line_search_failed; both Hummelsheim rows are then NaN and FAIL (before, the
-// flagged point's zeros gave post-op 0 PD, a pass).
+// flagged point's zeros gave post-op 0 PD, a pass). Since session 8 the chronic MR contracts to
+// the adaptation's fixed point and D2-E's rate 11.5 converges there; rate 13 (a steeper passive
+// curve) does not, and serves the same check.
 TEST(OptionValidation, ANonConvergedPointFailsItsRow) {
   nlohmann::json j = builtin_model_json();
   j["pulleys"] = "coordinated";
   j["muscle_law"] = lti_d2();
   j["muscle_law"]["passive_force_at_primary"] = 0.053;
-  j["muscle_law"]["passive_exponential_rate"] = 11.5;
+  j["muscle_law"]["passive_exponential_rate"] = 13;
   const auto rows = rows_of(j, "coordinated_lti_d2e");
   for (const char* id : {"surgery.chronic_vi.hummelsheim.change", "surgery.chronic_vi.hummelsheim.post_op"}) {
     SCOPED_TRACE(id);

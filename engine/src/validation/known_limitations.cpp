@@ -49,7 +49,7 @@ constexpr std::array<KnownLimitation, 22> kKnownLimitations{{
      " gaze"},
     {"hess.chronic_vi.primary_et", Miss::Below,
      "measured: the acute palsy removes only the LR's active 6.85 g (a0 F_max) on 0.70 g/deg of horizontal "
-     "stiffness, 0.62 of it the recti's passive curves; one MR adaptation step adds 2.7 deg"},
+     "stiffness, 0.62 of it the recti's passive curves; the MR's adaptation to its fixed point adds 4.1 deg"},
     {"hess.chronic_iii.primary_xt", Miss::Below,
      "measured: the palsied MR loses its active 7.7 g at primary and the stretched MR's passive force (4.0 -> 9.0 "
      "g) with the LR's kept 6.85 g balances it"},
