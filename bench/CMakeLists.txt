@@ -23,3 +23,7 @@ target_link_libraries(bench_plan PRIVATE eyesim_clinical benchmark::benchmark)
 # Where one Hess request, batch line and anatomy frame spend their CPU (issues 14 and 16, speed).
 add_executable(bench_request_parts bench_request_parts.cpp)
 target_link_libraries(bench_request_parts PRIVATE eyesim_clinical eyesim_render benchmark::benchmark nlohmann_json::nlohmann_json)
+# What GET / costs the server per request with the first view (list, HTML, gzip; issue 14, session 8).
+add_executable(bench_first_view bench_first_view.cpp)
+target_include_directories(bench_first_view PRIVATE ${PROJECT_SOURCE_DIR}/web/src)
+target_link_libraries(bench_first_view PRIVATE eyesim_web PkgConfig::HTTPLIB benchmark::benchmark)

@@ -60,6 +60,8 @@ add_library(eyesim_web
   src/static_files.cpp
   src/response.cpp
   src/patient_store.cpp
+  src/patient_list.cpp
+  src/first_view.cpp
   ${EMBEDDED_UI_CPP})
 target_include_directories(eyesim_web
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

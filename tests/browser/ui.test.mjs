@@ -487,3 +487,108 @@ test('keyboard: Tab reaches the tools, the chart and the editors in that order; 
   assert.deepEqual(page.errors, []);
   await page.context().close();
 });
+
+/**
+ * In a fresh page, records for every element of class first-view (the list the server rendered into
+ * index.html) its computed display when the parser inserted it, i.e. before the first paint
+ * (window.__firstView), and the Element Timing entries of the list's cells (window.__listPaints,
+ * with whether the painted cell is still in the document).
+ */
+async function watchFirstView(page) {
+  await page.addInitScript(() => {
+    window.__firstView = [];
+    window.__listPaints = [];
+    new MutationObserver(records => {
+      for (const r of records) for (const n of r.addedNodes)
+        if (n.nodeType === 1 && n.classList.contains('first-view'))
+          window.__firstView.push({ display: getComputedStyle(n).display, rows: n.querySelectorAll('tr[data-id]').length });
+    }).observe(document, { childList: true, subtree: true });
+    new PerformanceObserver(list => {
+      for (const e of list.getEntries()) if (e.identifier === 'patient-list')
+        window.__listPaints.push({ connected: !!(e.element && e.element.isConnected), id: e.element?.closest('tr')?.dataset.id || null });
+    }).observe({ type: 'element', buffered: true });
+  });
+}
+
+test('the list comes with the page (server-rendered, escaped), the app adopts it; any other first page never shows it', async () => {
+  // A patient whose name is markup: it must show as text and run nothing.
+  const evilName = '<script>window.__pwned = 1</script><img src=x onerror="window.__pwned = 2"> & co';
+  const setup = await newPage();
+  await setup.goto(`${base}/#/teach`);
+  const created = await setup.evaluate(async name => {
+    const p = await (await fetch('/api/patients/normal')).json();
+    return (await fetch('/api/patients', { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ id: 'zz-markup-name', patient: { ...p, name } }) })).status;
+  }, evilName);
+  assert.equal(created, 201);
+  await setup.context().close();
+
+  // Without JavaScript: the list is in the document as the server sent it.
+  const noJs = await browser.newContext({ viewport: { width: 1400, height: 1000 }, javaScriptEnabled: false });
+  const raw = await noJs.newPage();
+  await raw.goto(`${base}/`);
+  const served = await raw.$eval('.patients-page', e => e.innerHTML);
+  const servedRows = await raw.$$eval('tr[data-id]', rows => rows.map(r => r.dataset.id));
+  assert.ok(servedRows.includes(PATIENT) && servedRows.includes('zz-markup-name'), `served rows ${servedRows}`);
+  assert.equal(await raw.$eval('tr[data-id="zz-markup-name"] td a', a => a.textContent), evilName, 'the name is text');
+  assert.equal(await raw.$$eval('main script, main img', e => e.length), 0, 'no element from the name');
+  assert.equal(await raw.$eval('tr[data-id] td', td => td.getAttribute('elementtiming')), 'patient-list');
+  await shot(raw, '12-first-view-without-js');
+  await noJs.close();
+
+  // With it: the rows were painted from the page itself (no list request), visible at once, and the
+  // app took them over (search, duplicate work); the name ran nothing.
+  const page = await newPage();
+  await watchFirstView(page);
+  await page.goto(`${base}/#/patients`);
+  await page.waitForFunction(() => performance.getEntriesByName('eyesim-first-page').length > 0);
+  const seen = await page.evaluate(() => window.__firstView);
+  assert.equal(seen.length, 1);
+  assert.notEqual(seen[0].display, 'none', 'the first view is shown on the list');
+  assert.equal(seen[0].rows, servedRows.length);
+  assert.equal(await page.$$eval('main > *', e => e.map(x => x.className).join(' | ')), 'patients-page', 'one list, adopted');
+  assert.deepEqual(await page.evaluate(() => performance.getEntriesByType('resource').filter(r => r.name.includes('/api/patients')).map(r => r.name)),
+    [], 'the list needed no request');
+  await page.waitForFunction(() => window.__listPaints.length > 0);
+  assert.ok(await page.evaluate(() => window.__listPaints.every(p => p.connected)), 'the painted rows are the ones on the page');
+  assert.equal(await page.evaluate(() => window.__pwned), undefined, 'the name ran nothing');
+  await page.click('tr[data-id="zz-markup-name"] button[data-action=duplicate]');
+  await page.waitForSelector('dialog[open]');
+  assert.equal(await page.inputValue('dialog input[name=id]'), 'zz-markup-name-copy');
+  await page.click('dialog button:has-text("Cancel")');
+  await page.fill('#patient-search', 'abducens');
+  await page.waitForFunction(n => document.querySelectorAll('tr[data-id]').length < n, servedRows.length);
+  assert.ok((await page.$$eval('tr[data-id]', r => r.map(x => x.dataset.id))).includes(PATIENT), 'search works on the adopted list');
+  // The list the app builds itself (after another page) is the same markup as the server's.
+  await page.goto(`${base}/#/teach`);
+  await page.waitForSelector('.gallery button');
+  await page.goto(`${base}/#/patients`);
+  await page.waitForFunction(n => document.querySelectorAll('tr[data-id]').length === n, servedRows.length);
+  assert.equal(await page.$eval('.patients-page', e => e.innerHTML), served, 'the server renders what the app renders');
+  assert.deepEqual(page.errors, []);
+  await page.context().close();
+
+  // A shared link, a search and teaching: the server's list is hidden before the first paint and
+  // never painted; the page asked for is shown.
+  for (const [hash, ready] of [[`#/patient/${PATIENT}?units=pd`, '.chart-host[data-state=ready]'], ['#/teach', '.gallery button'],
+    ['#/patients?q=abducens', `tr[data-id="${PATIENT}"]`]]) {
+    const p = await newPage();
+    await watchFirstView(p);
+    await p.goto(`${base}/${hash}`);
+    await p.waitForSelector(ready, { timeout: 20000 });
+    const fv = await p.evaluate(() => window.__firstView);
+    assert.deepEqual(fv.map(x => x.display), ['none'], `${hash}: the first view hidden at once`);
+    assert.equal(await p.$$eval('.first-view', e => e.length), 0, `${hash}: and removed`);
+    await p.waitForTimeout(100);
+    assert.ok(await p.evaluate(() => window.__listPaints.every(x => x.connected)), `${hash}: no row of the server's list painted`);
+    if (hash.includes('q=')) assert.ok((await p.$$eval('tr[data-id]', r => r.length)) < servedRows.length, 'the search applies');
+    if (hash.includes('patient/')) await shot(p, '13-shared-link-first-paint');
+    assert.deepEqual(p.errors, [], hash);
+    await p.context().close();
+  }
+
+  const cleanup = await newPage();
+  await cleanup.goto(`${base}/#/teach`);
+  assert.equal(await cleanup.evaluate(async () => (await fetch('/api/patients/zz-markup-name', { method: 'DELETE' })).status), 200);
+  await cleanup.context().close();
+});

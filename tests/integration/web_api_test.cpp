@@ -13,6 +13,7 @@
 #include "eyesim/clinical/patient_limits.hpp"
 #include "eyesim/clinical/serialize.hpp"
 #include "eyesim/clinical/service_hess.hpp"
+#include "eyesim/web/first_view.hpp"
 #include "web_test_server.hpp"
 
 namespace {
@@ -544,6 +545,73 @@ TEST(WebApi, BrowsersGetApiAnswersUnencodedAndTheUiGzipped) {
   const auto upper = raw.Get("/index.html", {{"Accept-Encoding", "GZip;q=0.5"}});
   ASSERT_TRUE(upper);
   EXPECT_EQ(upper->get_header_value("Content-Encoding"), "gzip");
+}
+
+// GET / carries the store's list as it is at that request (the first view, first_view.hpp): a row per
+// patient in the list's markup, every name and summary HTML-escaped (a name that is markup shows as
+// text and injects nothing), the same page gzip-compressed for a browser.
+TEST(WebApi, IndexCarriesTheStoresListEscaped) {
+  auto cl = server().client();
+  store_example("r-vi-palsy", "fv-vi");
+  json evil = json::parse(example_text("normal"));
+  const std::string name = "<script>alert(\"x\")</script><img src=x onerror='y'> & co";
+  evil["name"] = name;
+  const auto made = post_json("/api/patients", json{{"id", "fv-inject"}, {"patient", evil}});
+  ASSERT_TRUE(made && made->status == 201) << (made ? made->body : "");
+  const auto rows_of = [](const std::string& html) {
+    size_t n = 0;
+    for (size_t at = html.find("<tr data-id="); at != std::string::npos; at = html.find("<tr data-id=", at + 1)) ++n;
+    return n;
+  };
+
+  const auto page = cl.Get("/");
+  ASSERT_TRUE(page);
+  ASSERT_EQ(page->status, 200);
+  const std::string& html = page->body;
+  EXPECT_EQ(html.find(std::string(eyesim::web::kFirstViewMarker)), std::string::npos) << "the marker is replaced";
+  EXPECT_NE(html.find("<div class=\"patients-page first-view\">"), std::string::npos);
+  const json list = json::parse(cl.Get("/api/patients")->body)["patients"];
+  ASSERT_GE(list.size(), 2u);
+  EXPECT_EQ(rows_of(html), list.size());
+  EXPECT_NE(html.find(std::to_string(list.size()) + " patients</span>"), std::string::npos);
+  for (const json& p : list) {
+    const std::string id = p["id"];
+    EXPECT_NE(html.find("<tr data-id=\"" + id + "\"><td elementtiming=\"patient-list\"><a href=\"#/patient/" + id + "\">" +
+                        eyesim::web::html_escape(p["name"].get<std::string>()) + "</a>"),
+              std::string::npos)
+        << id;
+    EXPECT_NE(html.find("<td>" + eyesim::web::html_escape(p["summary"].get<std::string>()) + "</td>"), std::string::npos) << id;
+  }
+  EXPECT_NE(html.find("&lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt;&lt;img src=x onerror=&#39;y&#39;&gt; &amp; co</a>"),
+            std::string::npos);
+  EXPECT_EQ(html.find("<script>alert"), std::string::npos);
+  EXPECT_EQ(html.find("<img src=x"), std::string::npos);
+
+  // The same page gzip-compressed for a browser.
+  auto raw = server().client();
+  raw.set_decompress(false);
+  const auto gz = raw.Get("/", {{"Accept-Encoding", "gzip, deflate, br"}});
+  ASSERT_TRUE(gz);
+  EXPECT_EQ(gz->get_header_value("Content-Encoding"), "gzip");
+  EXPECT_EQ(gz->get_header_value("Vary"), "Accept-Encoding");
+  EXPECT_LT(gz->body.size(), html.size() / 2);
+  const auto decoded = cl.Get("/", {{"Accept-Encoding", "gzip"}});
+  ASSERT_TRUE(decoded);
+  EXPECT_EQ(decoded->body, html);
+
+  // No stale page: a change to the store is in the next one.
+  ASSERT_EQ(cl.Delete("/api/patients/fv-inject")->status, 200);
+  const auto after = cl.Get("/index.html");
+  ASSERT_TRUE(after);
+  EXPECT_EQ(after->body.find("data-id=\"fv-inject\""), std::string::npos);
+  EXPECT_EQ(rows_of(after->body), list.size() - 1);
+  EXPECT_NE(after->body.find("data-id=\"fv-vi\""), std::string::npos);
+}
+
+TEST(WebApi, HtmlEscapeCoversTextAndQuotedAttributes) {
+  EXPECT_EQ(eyesim::web::html_escape("<a href=\"x\" title='t'>&amp;</a> é"),
+            "&lt;a href=&quot;x&quot; title=&#39;t&#39;&gt;&amp;amp;&lt;/a&gt; é");
+  EXPECT_EQ(eyesim::web::html_escape(""), "");
 }
 
 }  // namespace

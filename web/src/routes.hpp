@@ -25,7 +25,9 @@ void add_patient_routes(httplib::Server& server, RouteContext& context);
 void add_compute_routes(httplib::Server& server, RouteContext& context);
 /// POST /api/fit, POST /api/plan (routes_plan_fit.cpp).
 void add_plan_fit_routes(httplib::Server& server, RouteContext& context);
-/// GET / and GET /<file of web/ui>; registered last (it matches every GET path).
-void add_static_routes(httplib::Server& server);
+/// GET / and GET /<file of web/ui>; registered last (it matches every GET path). GET / (index.html)
+/// carries the store's patient list (first_view.hpp). Throws std::logic_error if the embedded
+/// index.html has no first-view marker.
+void add_static_routes(httplib::Server& server, RouteContext& context);
 
 }  // namespace eyesim::web

@@ -1,13 +1,11 @@
 // The patient store over HTTP: list, get, create (also from a template), update with If-Match,
 // delete into the trash (docs/api.md §Patients). Bodies are validated by the patient parser
 // (clinical::parse_patient_input) before anything is written.
-#include <algorithm>
-#include <cctype>
 #include <nlohmann/json.hpp>
 
 #include "errors.hpp"
-#include "eyesim/clinical/catalogue.hpp"
 #include "eyesim/clinical/patient.hpp"
+#include "eyesim/web/patient_list.hpp"
 #include "request.hpp"
 #include "response.hpp"
 #include "routes.hpp"
@@ -20,11 +18,6 @@ using ordered = nlohmann::ordered_json;
 
 // The id part of a patient URL; anything else is no route (404), so "..", "/" or "%2F" never reach the store.
 constexpr const char* kPatientUrl = R"(/api/patients/([A-Za-z0-9][A-Za-z0-9._\-]{0,63}))";
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
 
 void set_etag(httplib::Response& res, const std::string& version) { res.set_header("ETag", "\"" + version + "\""); }
 
@@ -62,24 +55,11 @@ std::string copy_id(const PatientStore& store, const std::string& base) {
 }
 
 void list_patients(RouteContext& c, const httplib::Request& req, httplib::Response& res) {
-  const std::string q = lower(req.has_param("q") ? req.get_param_value("q") : "");
   json out = json::array();
-  for (const std::string& id : c.store.ids()) {
-    const auto stored = c.store.get(id);
-    if (!stored) continue;  // deleted meanwhile
-    json entry = {{"id", id}, {"version", stored->version}};
-    try {
-      const clinical::Patient p = clinical::parse_patient_json(stored->text);
-      entry["name"] = p.name;
-      entry["summary"] = clinical::summarize_patient(p);
-    } catch (const InputError& e) {
-      entry["name"] = "";
-      entry["summary"] = "";
-      entry["error"] = e.what();  // a hand-edited file that no longer parses: shown, not hidden
-    }
-    const std::string hay = lower(id + "\n" + entry["name"].get<std::string>() + "\n" + entry["summary"].get<std::string>());
-    if (!q.empty() && hay.find(q) == std::string::npos) continue;
-    out.push_back(entry);
+  for (const PatientListEntry& p : list_store_patients(c.store, req.has_param("q") ? req.get_param_value("q") : "")) {
+    json entry = {{"id", p.id}, {"version", p.version}, {"name", p.name}, {"summary", p.summary}};
+    if (!p.error.empty()) entry["error"] = p.error;
+    out.push_back(std::move(entry));
   }
   set_body(res, json{{"patients", out}}.dump(2) + "\n", "application/json");
 }

@@ -90,7 +90,7 @@ Server::Server(ServerOptions options) {
   add_patient_routes(s, impl_->context);
   add_compute_routes(s, impl_->context);
   add_plan_fit_routes(s, impl_->context);
-  add_static_routes(s);
+  add_static_routes(s, impl_->context);
 }
 
 Server::~Server() = default;

@@ -26,10 +26,14 @@ async function show() {
   current = null;
   for (const a of document.querySelectorAll('nav a'))
     a.toggleAttribute('aria-current', a.dataset.page === route.page || (a.dataset.page === 'patients' && route.page === 'patient'));
-  main.replaceChildren();
+  const pages = { patients: patientsPage, patient: patientPage, teach: teachPage };
+  const page = pages[route.page] || patientsPage;
+  // The unfiltered list the server rendered into index.html (its first view, hidden on any other
+  // first page by index.html) stays for the list page to adopt; anything else is cleared.
+  const served = route.page === 'patients' && !(route.params.q || '').trim() ? main.querySelector(':scope > .first-view') : null;
+  main.replaceChildren(...(served ? [served] : []));
+  delete document.documentElement.dataset.first;   // index.html's first view is this page's now
   try {
-    const pages = { patients: patientsPage, patient: patientPage, teach: teachPage };
-    const page = pages[route.page] || patientsPage;
     // The list needs the catalogue only for its "new patient" dialog: it is shown without waiting.
     const cat = page === patientsPage ? getCatalogue() : await getCatalogue();
     current = await page(main, route, cat);
@@ -45,9 +49,18 @@ async function show() {
   }
 }
 
-window.addEventListener('hashchange', show);
+let started = false;
+function start() {
+  if (started) return;
+  started = true;
+  show();
+}
+window.addEventListener('hashchange', () => (started ? show() : start()));
 window.addEventListener('beforeunload', ev => {
   if (current?.isDirty?.()) { ev.preventDefault(); ev.returnValue = ''; }
 });
 if (!location.hash) history.replaceState(null, '', '#/patients');
-show();
+// The list page's rows came with index.html: the app takes them over once they are on the screen
+// (after the next frame), so that its work is not in the way of their first paint.
+if (document.documentElement.dataset.first === 'list' && !document.hidden) requestAnimationFrame(() => setTimeout(start, 0));
+else start();

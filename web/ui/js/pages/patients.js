@@ -51,13 +51,49 @@ function patientDialog({ title, templates, template, id, taken }) {
   });
 }
 
-/** The list page. catalogue: the catalogue or its promise (needed only by the "new patient" dialog). */
+/** The list page's elements, empty (the markup web/src/first_view.cpp renders into index.html: keep
+ * the two identical, the browser test compares them). */
+function listMarkup(q) {
+  return h('div.patients-page', {},
+    h('h1', {}, 'Patients'),
+    h('div.list-tools', {},
+      h('label', { for: 'patient-search' }, 'Search',
+        h('input', { type: 'search', id: 'patient-search', value: q, placeholder: 'id, name or diagnosis', 'aria-controls': 'patient-table' })),
+      h('button.primary', { type: 'button' }, 'New patient…'),
+      h('span.muted', { 'aria-live': 'polite' })),
+    h('table.patients#patient-table', {},
+      h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Patient'), h('th', { scope: 'col' }, 'Diagnosis'), h('th', { scope: 'col' }, h('span.muted', {}, 'Actions')))),
+      h('tbody')));
+}
+
+/** One row of the list (the same markup as web/src/first_view.cpp). */
+function row(p) {
+  const href = routeHash('patient', p.id);
+  return h('tr', { 'data-id': p.id },
+    // elementtiming: the browser test reads when the list was first painted (Element Timing API)
+    h('td', { elementtiming: 'patient-list' }, h('a', { href }, p.name || p.id), h('div.muted', {}, p.id)),
+    h('td', {}, p.summary || ''),
+    h('td.actions', {},
+      h('a.button', { href, 'aria-label': `Open ${p.id}` }, 'Open'), ' ',
+      h('button', { type: 'button', 'data-action': 'duplicate', 'aria-label': `Duplicate ${p.id}` }, 'Duplicate'), ' ',
+      h('button', { type: 'button', 'data-action': 'delete', 'aria-label': `Delete ${p.id}` }, 'Delete')));
+}
+
+const countText = n => `${n} patient${n === 1 ? '' : 's'}`;
+
+/**
+ * The list page. catalogue: the catalogue or its promise (needed only by the "new patient" dialog).
+ * On the first page, the unfiltered list the server rendered into <main> (index.html's first view)
+ * is adopted as it is, with no request; otherwise the list is asked for and built.
+ */
 export async function patientsPage(root, route, catalogue) {
-  const q0 = route.params.q || '';
-  const search = h('input', { type: 'search', id: 'patient-search', value: q0, placeholder: 'id, name or diagnosis', 'aria-controls': 'patient-table' });
-  const tbody = h('tbody');
-  const count = h('span.muted', { 'aria-live': 'polite' });
-  let patients = [];
+  const q0 = (route.params.q || '').trim();
+  const served = root.querySelector(':scope > .patients-page.first-view');   // app.js keeps it only unfiltered
+  const page = served || listMarkup(q0);
+  const search = page.querySelector('#patient-search');
+  const tbody = page.querySelector('tbody');
+  const count = page.querySelector('.list-tools .muted');
+  let patients = served ? [...tbody.rows].map(r => ({ id: r.dataset.id })) : [];
   const catalogueReady = Promise.resolve(catalogue);
   catalogueReady.catch(() => {});   // a failure is reported when the dialog needs it
 
@@ -115,15 +151,8 @@ export async function patientsPage(root, route, catalogue) {
   }
 
   function fill() {
-    tbody.replaceChildren(...patients.map(p => h('tr', { 'data-id': p.id },
-      // elementtiming: the browser test reads when the list was first painted (Element Timing API)
-      h('td', { elementtiming: 'patient-list' }, h('a', { href: routeHash('patient', p.id) }, p.name || p.id), h('div.muted', {}, p.id)),
-      h('td', {}, p.summary || ''),
-      h('td.actions', {},
-        h('a', { href: routeHash('patient', p.id), class: 'button', 'aria-label': `Open ${p.id}` }, 'Open'), ' ',
-        h('button', { type: 'button', 'aria-label': `Duplicate ${p.id}`, on: { click: () => duplicate(p) } }, 'Duplicate'), ' ',
-        h('button', { type: 'button', 'aria-label': `Delete ${p.id}`, on: { click: () => remove(p) } }, 'Delete')))));
-    count.textContent = `${patients.length} patient${patients.length === 1 ? '' : 's'}`;
+    tbody.replaceChildren(...patients.map(row));
+    count.textContent = countText(patients.length);
   }
 
   let seq = 0;
@@ -142,16 +171,19 @@ export async function patientsPage(root, route, catalogue) {
     timer = setTimeout(() => { history.replaceState(null, '', routeHash('patients', null, { q: search.value.trim() })); load(); }, 120);
   });
 
-  root.append(
-    h('h1', {}, 'Patients'),
-    h('div.list-tools', {},
-      h('label', { for: 'patient-search' }, 'Search', search),
-      h('button.primary', { type: 'button', on: { click: create } }, 'New patient…'),
-      count),
-    h('table.patients#patient-table', {},
-      h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Patient'), h('th', { scope: 'col' }, 'Diagnosis'), h('th', { scope: 'col' }, h('span.muted', {}, 'Actions')))),
-      tbody));
-  await load();
+  page.querySelector('.list-tools button.primary').addEventListener('click', create);
+  tbody.addEventListener('click', ev => {
+    const button = ev.target.closest('button[data-action]');
+    const p = button && patients.find(x => x.id === button.closest('tr').dataset.id);
+    if (p) (button.dataset.action === 'duplicate' ? duplicate : remove)(p);
+  });
+  if (served) {
+    served.classList.remove('first-view');
+    if (search.value.trim()) search.dispatchEvent(new Event('input'));   // typed before this code ran
+  } else {
+    root.append(page);
+    await load();
+  }
   search.focus();
   return { accepts: () => true, dispose: () => clearTimeout(timer) };
 }
