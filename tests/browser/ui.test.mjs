@@ -582,7 +582,7 @@ test('the list comes with the page (server-rendered, escaped), the app adopts it
     await p.waitForTimeout(100);
     assert.ok(await p.evaluate(() => window.__listPaints.every(x => x.connected)), `${hash}: no row of the server's list painted`);
     if (hash.includes('q=')) assert.ok((await p.$$eval('tr[data-id]', r => r.length)) < servedRows.length, 'the search applies');
-    if (hash.includes('patient/')) await shot(p, '13-shared-link-first-paint');
+    if (hash.includes('patient/')) await shot(p, '13-shared-link-without-the-list');
     assert.deepEqual(p.errors, [], hash);
     await p.context().close();
   }

@@ -46,8 +46,9 @@ struct StaticFile {
   std::string gzipped;  // empty: sent as it is
 };
 
-// zlib level of the per-request index.html (docs/benchmarks.md, session 8: level 6 costs X ms for
-// the ~17 kB page, level 9 Y ms, for the same size within Z bytes).
+// zlib level of the per-request index.html (bench_first_view, docs/benchmarks.md session 8: for the
+// 22.8 kB page of the 16 examples, level 6 takes 0.53 ms of CPU for 5.74 kB, level 9 the same, level
+// 1 0.36 ms for 6.52 kB; listing the store takes 0.37 ms more, the HTML 5 µs).
 constexpr int kIndexGzipLevel = 6;
 
 bool compressible(std::string_view type) {
