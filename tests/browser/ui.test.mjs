@@ -90,7 +90,7 @@ const pct = (a, q) => { const s = [...a].sort((x, y) => x - y); return s.length 
 /**
  * Navigation timing of a page's first load, ms from the navigation's start (the page's time
  * origin: when the browser began to navigate, so nothing the user waits for is left out): the
- * first response byte, DOMContentLoaded, the load event, the page's mark (`eyesim-first-page`: the
+ * first response byte, DOMContentLoaded, the first contentful paint, the load event, the page's mark (`eyesim-first-page`: the
  * list is in the DOM; `eyesim-first-hess`: the first chart painted), the bytes of the files it
  * loaded (as sent and decoded) and each request's [start, end] (the waterfall). Recorded in
  * perf.json, never asserted.
@@ -102,7 +102,9 @@ async function navigationTiming(page, mark) {
     const res = performance.getEntriesByType('resource');
     const stat = res.filter(r => !r.name.includes('/api/'));
     const round = v => Math.round(v * 10) / 10;
+    const fcp = performance.getEntriesByName('first-contentful-paint')[0];
     return { response_start_ms: round(n.responseStart), dom_content_loaded_ms: round(n.domContentLoadedEventEnd),
+      first_contentful_paint_ms: fcp ? round(fcp.startTime) : null,
       load_event_ms: round(n.loadEventEnd), [m]: round(performance.getEntriesByName(m)[0].startTime),
       static_bytes: stat.reduce((s, r) => s + (r.decodedBodySize || 0), 0) + (n.decodedBodySize || 0),
       static_transfer_bytes: stat.reduce((s, r) => s + (r.encodedBodySize || 0), 0) + (n.encodedBodySize || 0),
@@ -147,6 +149,7 @@ async function firstPageLoads(n) {
   return { definition: 'fresh context (empty cache) in a running browser; navigation start to the list painted (Element Timing)',
     n, list_painted_ms: { median: median(by('list_painted_ms')), max: Math.max(...by('list_painted_ms')), runs: by('list_painted_ms') },
     response_start_ms: median(by('response_start_ms')), dom_content_loaded_ms: median(by('dom_content_loaded_ms')),
+    first_contentful_paint_ms: median(by('first_contentful_paint_ms')),
     test_wall_ms: median(by('test_wall_ms')), median_run: mid };
 }
 

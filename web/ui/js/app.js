@@ -31,7 +31,8 @@ async function show() {
   // The unfiltered list the server rendered into index.html (its first view, hidden on any other
   // first page by index.html) stays for the list page to adopt; anything else is cleared.
   const served = route.page === 'patients' && !(route.params.q || '').trim() ? main.querySelector(':scope > .first-view') : null;
-  main.replaceChildren(...(served ? [served] : []));
+  // (not replaceChildren(served): taking the list out and in again would build its layout anew)
+  for (const node of [...main.childNodes]) if (node !== served) node.remove();
   delete document.documentElement.dataset.first;   // index.html's first view is this page's now
   try {
     // The list needs the catalogue only for its "new patient" dialog: it is shown without waiting.

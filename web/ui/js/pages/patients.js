@@ -184,6 +184,5 @@ export async function patientsPage(root, route, catalogue) {
     root.append(page);
     await load();
   }
-  search.focus();
   return { accepts: () => true, dispose: () => clearTimeout(timer) };
 }
