@@ -504,7 +504,7 @@ async function watchFirstView(page) {
     new MutationObserver(records => {
       for (const r of records) for (const n of r.addedNodes)
         if (n.nodeType === 1 && n.classList.contains('first-view'))
-          window.__firstView.push({ display: getComputedStyle(n).display, rows: n.querySelectorAll('tr[data-id]').length });
+          window.__firstView.push({ display: getComputedStyle(n).display });   // its rows may still be parsing
     }).observe(document, { childList: true, subtree: true });
     new PerformanceObserver(list => {
       for (const e of list.getEntries()) if (e.identifier === 'patient-list')
@@ -548,7 +548,7 @@ test('the list comes with the page (server-rendered, escaped), the app adopts it
   const seen = await page.evaluate(() => window.__firstView);
   assert.equal(seen.length, 1);
   assert.notEqual(seen[0].display, 'none', 'the first view is shown on the list');
-  assert.equal(seen[0].rows, servedRows.length);
+  assert.equal(await page.$$eval('tr[data-id]', r => r.length), servedRows.length);
   assert.equal(await page.$$eval('main > *', e => e.map(x => x.className).join(' | ')), 'patients-page', 'one list, adopted');
   assert.deepEqual(await page.evaluate(() => performance.getEntriesByType('resource').filter(r => r.name.includes('/api/patients')).map(r => r.name)),
     [], 'the list needed no request');
