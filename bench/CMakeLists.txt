@@ -26,4 +26,4 @@ target_link_libraries(bench_request_parts PRIVATE eyesim_clinical eyesim_render 
 # What GET / costs the server per request with the first view (list, HTML, gzip; issue 14, session 8).
 add_executable(bench_first_view bench_first_view.cpp)
 target_include_directories(bench_first_view PRIVATE ${PROJECT_SOURCE_DIR}/web/src)
-target_link_libraries(bench_first_view PRIVATE eyesim_web PkgConfig::HTTPLIB benchmark::benchmark)
+target_link_libraries(bench_first_view PRIVATE eyesim_web benchmark::benchmark)

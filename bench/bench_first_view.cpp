@@ -11,7 +11,7 @@
 #include "eyesim/web/first_view.hpp"
 #include "eyesim/web/patient_list.hpp"
 #include "eyesim/web/patient_store.hpp"
-#include "response.hpp"  // web/src: gzip()
+#include "gzip.hpp"  // web/src
 
 namespace {
 

@@ -7,6 +7,7 @@
 // it, but it never compresses a body given as a content provider of known length, so the server sets
 // its bodies here: the API's answers unencoded (the loopback and a clinic's LAN carry 36 kB in well
 // under a millisecond), the embedded UI files gzip-compressed once at level 9 (static_files.cpp).
+#include "gzip.hpp"
 #include "http.hpp"
 
 #include <string>
@@ -17,10 +18,6 @@ namespace eyesim::web {
 /// Sets `body` as the response with Content-Type `type`, sent exactly as given (no Content-Encoding
 /// is added by httplib). An empty body is sent as an empty body. Never throws but std::bad_alloc.
 void set_body(httplib::Response& res, std::string body, const std::string& type);
-
-/// `data` compressed as one gzip member (RFC 1952) at zlib level `level` in [1, 9]. Throws
-/// std::runtime_error if zlib fails (it does not on valid input and memory).
-std::string gzip(std::string_view data, int level);
 
 /// True if the request's Accept-Encoding accepts gzip: the token "gzip" (or "*") is listed and not
 /// with q=0. Case-insensitive, as RFC 9110 §12.5.3 says.
