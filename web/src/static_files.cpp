@@ -47,8 +47,8 @@ struct StaticFile {
 };
 
 // zlib level of the per-request index.html (bench_first_view, docs/benchmarks.md session 8: for the
-// 22.8 kB page of the 16 examples, level 6 takes 0.53 ms of CPU for 5.74 kB, level 9 the same, level
-// 1 0.36 ms for 6.52 kB; listing the store takes 0.37 ms more, the HTML 5 µs).
+// 23.2 kB page of the 16 examples, level 6 takes 0.41 ms of CPU for 5.89 kB, level 9 0.45 ms for the
+// same, level 1 0.34 ms for 6.71 kB; listing the store takes 0.34 ms more, the HTML 6 µs).
 constexpr int kIndexGzipLevel = 6;
 
 bool compressible(std::string_view type) {
