@@ -214,8 +214,9 @@ InnervationResult solve_fixed_pose(const EyeModel& eye, const FickAngles& q, con
     const int i = static_cast<int>(m);
     res.activations[m] = a[i];
     res.tensions[m] = tb.passive_tension[m] + tb.active_tension_per_a[m] * a[i];
-    res.metabolic_rate +=
-        compute_static_metabolic_rate(eye.muscles[m], eye.metabolics, a[i], tb.norm_fiber_length[m]).rate;
+    if (o.compute_metabolic_rate)
+      res.metabolic_rate +=
+          compute_static_metabolic_rate(eye.muscles[m], eye.metabolics, a[i], tb.norm_fiber_length[m]).rate;
   }
   res.residual = (tb.A * a + tb.b).norm();
   res.objective = objective_value(o, eye, tb, a);

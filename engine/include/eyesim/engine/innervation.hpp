@@ -60,6 +60,11 @@ struct InnervationOptions {
   const MuscleActivations* warm_start = nullptr;
   bool find_nearest_if_unreachable = true;
   double free_torsion_range = 0.5;  ///< search interval ±range [rad] for TorsionRule::Free
+  /// Whether the result carries InnervationResult::metabolic_rate (the Umberger static rate of the
+  /// answer). false: it is left 0 and its cost skipped (~8 % of a Hess chart); the activations,
+  /// tensions, status and every other field are bit for bit the same. Only the Hess procedure,
+  /// which never reads the rate, turns it off.
+  bool compute_metabolic_rate = true;
 };
 
 struct InnervationResult {
@@ -70,7 +75,7 @@ struct InnervationResult {
   PerMuscle<double> tensions{};    ///< [N] at `pose`
   double residual = 0;             ///< |net torque| at `pose` [N·m]
   double objective = 0;            ///< value of the objective
-  double metabolic_rate = 0;       ///< Umberger static rate, all six muscles [W]
+  double metabolic_rate = 0;       ///< Umberger static rate, all six muscles [W]; 0 unless options.compute_metabolic_rate
   int iterations = 0;
   std::string solver;              ///< "active-set" or "ipopt"
   std::string solver_status;       ///< e.g. "Solve_Succeeded"

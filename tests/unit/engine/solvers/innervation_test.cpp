@@ -237,5 +237,42 @@ TEST(Innervation, BadOptionsAreInputErrors) {
   EXPECT_THROW(min_effort_innervation(test::default_model().right, FickAngles{}, met), InputError);
 }
 
+// compute_metabolic_rate = false (the Hess procedure) skips the metabolic rate and nothing else:
+// every other field bit for bit, over the field, reachable and not, Listing and fixed torsion.
+TEST(Innervation, WithoutTheMetabolicRateEveryOtherFieldIsTheSame) {
+  EyeModel weak = test::default_model().right;
+  weak.muscles[Muscle::LR].activation_cap = 0.05;
+  InnervationOptions with_rate = clinic_innervation_law();
+  InnervationOptions without = with_rate;
+  without.compute_metabolic_rate = false;
+  int unreachable = 0;
+  for (const EyeModel* eye : {&test::default_model().right, &weak})
+    for (double h = -45; h <= 45; h += 15)
+      for (double v = -30; v <= 30; v += 15)
+        for (int fixed = 0; fixed < 2; ++fixed) {
+          const GazeDirection g{deg(h), deg(v)};
+          const TorsionRule rule = fixed ? TorsionRule::Fixed : TorsionRule::Listing;
+          const InnervationResult a = innervate_gaze(*eye, g, rule, with_rate, deg(3));
+          const InnervationResult b = innervate_gaze(*eye, g, rule, without, deg(3));
+          const std::string at = std::to_string(h) + ", " + std::to_string(v);
+          EXPECT_EQ(a.status, b.status) << at;
+          unreachable += a.status == InnervationStatus::Unreachable;
+          EXPECT_EQ(a.solver_status, b.solver_status) << at;
+          EXPECT_EQ(a.pose.h, b.pose.h) << at;
+          EXPECT_EQ(a.pose.v, b.pose.v) << at;
+          EXPECT_EQ(a.pose.t, b.pose.t) << at;
+          EXPECT_EQ(a.residual, b.residual) << at;
+          EXPECT_EQ(a.objective, b.objective) << at;
+          EXPECT_EQ(a.reach_fraction, b.reach_fraction) << at;
+          for (Muscle m : kAllMuscles) {
+            EXPECT_EQ(a.activations[m], b.activations[m]) << at;
+            EXPECT_EQ(a.tensions[m], b.tensions[m]) << at;
+          }
+          EXPECT_EQ(b.metabolic_rate, 0.0) << at;
+          if (a.solved() || a.has_nearest) EXPECT_GT(a.metabolic_rate, 0.0) << at;
+        }
+  EXPECT_GT(unreachable, 0);  // the weak LR's far abduction
+}
+
 }  // namespace
 }  // namespace eyesim
