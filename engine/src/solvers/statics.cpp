@@ -140,6 +140,7 @@ EquilibriumResult solve_equilibrium(const EyeModel& eye, const MuscleActivations
   res.residual = ev.torque_O.norm();
   res.muscles = ev.muscles;
   res.tissue = ev.tissue;
+  res.hessian = ev.hessian;
   res.stable = Eigen::LLT<Mat3>(ev.hessian).info() == Eigen::Success;
   return res;
 }

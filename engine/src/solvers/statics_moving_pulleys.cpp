@@ -83,6 +83,7 @@ EquilibriumResult solve_equilibrium_moving_pulleys(const EyeModel& eye, const Mu
   res.residual = ev.torque_O.norm();
   res.muscles = ev.muscles;
   res.tissue = ev.tissue;
+  res.hessian = ev.hessian;
   const Eigen::EigenSolver<Mat3> eig(jacobian(eye, a, x));
   res.stable = eig.eigenvalues().real().minCoeff() > 0;
   return res;

@@ -50,6 +50,10 @@ struct EquilibriumResult {
   double residual = 0;              ///< |residual_torque_O| [N·m]
   int iterations = 0;
   bool stable = false;              ///< potential-energy Hessian positive definite at the pose
+  /// ∂²V/∂q² at `pose` [N·m/rad²], StaticsEvaluation::hessian of the solver's last evaluation (bit
+  /// for bit evaluate_statics(eye, a, pose, true)); for coordinated pulleys the symmetric display
+  /// analogue evaluate_statics gives there (not the Jacobian of their generalized force).
+  Mat3 hessian = Mat3::Zero();
   PerMuscle<MuscleState> muscles;
   OrbitalTissueLoad tissue;
   bool converged() const { return status == EquilibriumStatus::Converged; }

@@ -300,5 +300,25 @@ TEST(Statics, NonConvergenceIsReported) {
   EXPECT_TRUE(std::isfinite(r.pose.h));
 }
 
+// EquilibriumResult::hessian is the Hessian of the solver's last evaluation: bit for bit what
+// evaluate_statics gives at the returned pose (the Hess search reads it instead of evaluating again).
+TEST(Statics, ResultHessianIsTheStaticsHessianAtThePoseBitForBit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 50; ++i) {
+    MuscleActivations a;
+    for (Muscle m : kAllMuscles) a[m] = u(rng);
+    for (Side side : {Side::Right, Side::Left}) {
+      const EyeModel& eye = test::default_model().eye(side);
+      const FickAngles guess{0.1 * u(rng), -0.1 * u(rng), 0.0};
+      const EquilibriumResult r = solve_equilibrium(eye, a, {}, i % 2 ? &guess : nullptr);
+      StaticsEvaluation ev;
+      evaluate_statics(eye, a, r.pose, true, ev);
+      for (int j = 0; j < 9; ++j) EXPECT_EQ(r.hessian.data()[j], ev.hessian.data()[j]) << "vector " << i << " entry " << j;
+      EXPECT_NE(r.hessian.norm(), 0.0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace eyesim
