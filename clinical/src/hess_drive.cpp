@@ -22,6 +22,14 @@ constexpr double kFdStep = 1e-4;  // forward-difference step in c [rad]
 // bench_web's slider); a search still short of T after 12 is in a target's unreachable corner,
 // where only the original search's answer is the chart's.
 constexpr int kSensitivityIterations = 12;
+// Backtracking halvings the sensitivity search may spend in all (over its iterations) before the
+// original search decides instead. A step that must be halved again and again is the search
+// crawling into a target's unreachable corner: unreachable targets spend 4–12 halvings per
+// iteration there. Reachable targets spend none in nearly every search and at most 15 in all over
+// every example patient (every scenario, with and without a 20° head tilt, the three-step test) and
+// bench_web's slider (docs/benchmarks.md session 8). The original search starts from c = T, so
+// where the sensitivity search stops does not change an answer it decides.
+constexpr int kSensitivityHalvings = 20;
 
 Eigen::Vector2d vec(const GazeDirection& g) { return {g.az, g.el}; }
 GazeDirection gaze(const Eigen::Vector2d& v) { return {v[0], v[1]}; }
@@ -32,11 +40,12 @@ const InnervationResult& command(const PatientEye& eye, const GazeDirection& c, 
                                  const PreparedDrive* d, InnervationResult& computed) {
   if (d) return d->command;
   const double roll = counter_roll(eye.model.side, o);
+  const InnervationOptions law = hess_command_options(o);
   if (roll == 0) {
-    computed = innervate_gaze(eye.reference, c, TorsionRule::Listing, o.innervation);
+    computed = innervate_gaze(eye.reference, c, TorsionRule::Listing, law);
   } else {
     const FickAngles q = fick_from_gaze(eye.model.side, c, 0.0);
-    computed = innervate_gaze(eye.reference, c, TorsionRule::Fixed, o.innervation, compute_listing_torsion(q.h, q.v) + roll);
+    computed = innervate_gaze(eye.reference, c, TorsionRule::Fixed, law, compute_listing_torsion(q.h, q.v) + roll);
   }
   return computed;
 }
@@ -56,15 +65,22 @@ bool activations_for(const PatientEye& eye, const GazeDirection& c, const HessOp
 // ∂q/∂a = −H⁻¹·∂G/∂a with H = ∂²V/∂q² and column m of ∂G/∂a = (∂T_m/∂a_m)·∂L_m/∂q [rad per unit
 // activation]. False if H is singular. Not for eyes with coordinated pulleys (their generalized
 // force is not ∂V/∂q, statics.cpp).
+// H and ∂G/∂a come with the drive (Settled::has_statics); a drive without them (a prepared one) has
+// them evaluated here, the same numbers.
 bool pose_sensitivity(const PatientEye& eye, const Settled& s, Mat3x6& dq_da) {
-  StaticsEvaluation ev;
-  evaluate_statics(eye.model, s.activations, s.pose, true, ev);
-  Mat3x6 B;
-  for (Muscle m : kAllMuscles)
-    B.col(static_cast<int>(m)) = ev.muscles[m].tension.dtension_dactivation * ev.muscles[m].path.dlength_dq;
-  const Eigen::FullPivLU<Mat3> lu(ev.hessian);
+  Settled with;
+  const Settled* at = &s;
+  if (!s.has_statics) {
+    StaticsEvaluation ev;
+    evaluate_statics(eye.model, s.activations, s.pose, true, ev);
+    with.hessian = ev.hessian;
+    for (Muscle m : kAllMuscles)
+      with.dG_da.col(static_cast<int>(m)) = ev.muscles[m].tension.dtension_dactivation * ev.muscles[m].path.dlength_dq;
+    at = &with;
+  }
+  const Eigen::FullPivLU<Mat3> lu(at->hessian);
   if (!lu.isInvertible()) return false;
-  dq_da = -lu.solve(B);
+  dq_da = -lu.solve(at->dG_da);
   return true;
 }
 
@@ -79,10 +95,13 @@ bool newton_step(const Eigen::Matrix2d& J, const Eigen::Vector2d& residual, Eige
 }
 
 // Backtracking along `step` from the current c until the error falls (12 halvings, |c| <= 60°);
-// `solve(cn, dc)` drives F at cn = c + dc. True (and r moved to cn) if it fell.
+// `solve(cn, dc)` drives F at cn = c + dc. True (and r moved to cn) if it fell. `halvings`, if not
+// null, is a budget: each halving spends one, and none left is a failure.
 template <typename Solve>
-bool backtrack(IntendedGaze& r, Eigen::Vector2d step, const Eigen::Vector2d& T, const Solve& solve) {
+bool backtrack(IntendedGaze& r, Eigen::Vector2d step, const Eigen::Vector2d& T, const Solve& solve,
+               int* halvings = nullptr) {
   for (int ls = 0; ls < 12; ++ls, step *= 0.5) {
+    if (ls > 0 && halvings && (*halvings)-- <= 0) return false;
     const Eigen::Vector2d cn = r.c + step;
     if (cn.cwiseAbs().maxCoeff() > deg_to_rad(60)) continue;
     const Settled sn = solve(cn, step);
@@ -140,6 +159,7 @@ IntendedGaze search_with_sensitivity(const PatientEye& fe, const Eigen::Vector2d
   dg_dq(0, 0) = fe.model.side == Side::Right ? -1.0 : 1.0;
   dg_dq(1, 1) = 1.0;
   const int iterations = std::min(o.max_iterations, kSensitivityIterations);
+  int halvings = kSensitivityHalvings;
   for (int it = 0; it < iterations && r.err > o.tolerance && r.fixing.converged; ++it) {
     const Settled s = r.fixing;
     Mat3x6 dq_da;
@@ -161,7 +181,7 @@ IntendedGaze search_with_sensitivity(const PatientEye& fe, const Eigen::Vector2d
       const FickAngles guess{s.pose.h + dq[0], s.pose.v + dq[1], s.pose.t + dq[2]};
       const Settled sn = drive(fe, gaze(cn), o, &guess, fp, ColdStart::CommandPose);
       return sn.converged ? sn : drive(fe, gaze(cn), o, &s.pose, fp, ColdStart::CommandPose);  // a poor prediction
-    });
+    }, &halvings);
     if (!improved) break;
   }
   return r;
@@ -185,7 +205,17 @@ Settled drive(const PatientEye& eye, const GazeDirection& c, const HessOptions& 
   s.converged = e.converged();
   s.pose = e.pose;
   s.gaze = gaze_from_fick(eye.model.side, e.pose);
+  s.has_statics = true;
+  s.hessian = e.hessian;
+  for (Muscle m : kAllMuscles)
+    s.dG_da.col(static_cast<int>(m)) = e.muscles[m].tension.dtension_dactivation * e.muscles[m].path.dlength_dq;
   return s;
+}
+
+InnervationOptions hess_command_options(const HessOptions& o) {
+  InnervationOptions law = o.innervation;
+  law.compute_metabolic_rate = false;
+  return law;
 }
 
 IntendedGaze find_intended_gaze(const PatientEye& fixing, const Eigen::Vector2d& T, const HessOptions& o,
@@ -200,7 +230,7 @@ IntendedGaze find_intended_gaze(const PatientEye& fixing, const Eigen::Vector2d&
 PreparedDrive compute_prepared_drive(const PatientEye& eye, const GazeDirection& c) {
   PreparedDrive d;
   d.gaze = c;
-  d.command = innervate_gaze(eye.reference, c, TorsionRule::Listing, HessOptions{}.innervation);
+  d.command = innervate_gaze(eye.reference, c, TorsionRule::Listing, hess_command_options(HessOptions{}));
   const Settled s = drive(eye, c, HessOptions{}, nullptr, nullptr, ColdStart::CommandPose);
   d.settled = s.converged;
   d.pose = s.pose;

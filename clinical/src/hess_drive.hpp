@@ -18,11 +18,17 @@ enum class ColdStart {
 };
 
 /// One drive: the activations the eye received and where it settled (gaze in the head frame [rad]).
+/// When `has_statics`, also the statics step (A)'s sensitivity needs at the settled pose, as the
+/// equilibrium solve last evaluated them (bit for bit evaluate_statics(eye.model, activations,
+/// pose, true)): the Hessian H = ∂²V/∂q² and ∂G/∂a, column m = (∂T_m/∂a_m)·∂L_m/∂q.
 struct Settled {
   bool converged = false;
   FickAngles pose;
   GazeDirection gaze;
   MuscleActivations activations{};
+  bool has_statics = false;
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, kNumMuscles> dG_da = Eigen::Matrix<double, 3, kNumMuscles>::Zero();
 };
 
 /// The reference command for gaze c [rad, head frame] on `eye`'s healthy reference (Listing torsion
@@ -46,10 +52,16 @@ struct IntendedGaze {
 
 /// Newton on c from c = T, each step's Jacobian ∂gaze/∂c from the equilibrium's implicit-function
 /// derivative and forward differences of the command alone (hess_drive.cpp); where that search does
-/// not reach T to options.tolerance (an unreachable target, an eye with coordinated pulleys), the
-/// original search (a finite-difference Jacobian of whole drives, ColdStart::Primary) decides.
+/// not reach T to options.tolerance within 12 iterations and 20 backtracking halvings (an
+/// unreachable target, an eye with coordinated pulleys), the original search (a finite-difference
+/// Jacobian of whole drives, ColdStart::Primary, from c = T) decides.
 IntendedGaze find_intended_gaze(const PatientEye& fixing, const Eigen::Vector2d& T, const HessOptions& o,
                                 const PreparedEye* prepared);
+
+/// The innervation options of the Hess procedure's commands: options.innervation without the
+/// metabolic rate, which Hess never reads (InnervationOptions::compute_metabolic_rate); every
+/// activation is bit for bit the same.
+InnervationOptions hess_command_options(const HessOptions& options);
 
 /// The reference command for gaze c [rad, H] on `eye`'s reference (Listing torsion, the clinic's
 /// law, no head tilt) and where `eye` settles under it solved from ColdStart::CommandPose: Hess

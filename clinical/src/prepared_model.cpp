@@ -22,6 +22,8 @@ const PreparedDrive* PreparedEye::find(const GazeDirection& gaze) const {
 
 bool uses_prepared_law(const HessOptions& o) {
   // Every field of InnervationOptions (innervation.hpp): a field added there must be added here.
+  // Except compute_metabolic_rate: the Hess procedure turns it off for every command, prepared or not
+  // (hess_command_options), so it does not change what a drive is.
   const InnervationOptions& a = o.innervation;
   const InnervationOptions b = HessOptions{}.innervation;
   return counter_roll(Side::Right, o) == 0 && a.objective == b.objective && a.solver == b.solver &&

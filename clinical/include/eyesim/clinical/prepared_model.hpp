@@ -30,7 +30,7 @@ struct HessOptions;
 /// pose a healthy eye of the model settles at under it, solved from primary position.
 struct PreparedDrive {
   GazeDirection gaze;          ///< the target [rad, head frame], bit for bit one of default_hess_targets()
-  InnervationResult command;   ///< innervate_gaze(reference, gaze, TorsionRule::Listing, clinic law)
+  InnervationResult command;   ///< innervate_gaze(reference, gaze, TorsionRule::Listing, clinic law); metabolic_rate 0 (not computed: Hess never reads it)
   bool settled = false;        ///< the healthy eye's equilibrium converged (false also if the command failed)
   FickAngles pose;             ///< the healthy eye's equilibrium [rad]
   GazeDirection settled_gaze;  ///< its line of sight [rad, head frame]
