@@ -68,7 +68,8 @@ add_executable(clinical_tests
   unit/clinical/batch_test.cpp
   unit/clinical/plan_fit_test.cpp
   unit/clinical/prepared_model_test.cpp
-  validation/option_validation_test.cpp)
+  validation/option_validation_test.cpp
+  unit/clinical/hess_json_writer_test.cpp)
 target_include_directories(clinical_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(clinical_tests PRIVATE EYESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(clinical_tests PRIVATE eyesim_clinical nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -5,6 +5,7 @@
 
 #include "eyesim/clinical/serialize.hpp"
 #include "hess_json.hpp"
+#include "pretty_json.hpp"
 #include "eyesim/engine/units.hpp"
 #include "eyesim/engine/detail/json_finite.hpp"
 
@@ -149,7 +150,195 @@ nlohmann::json hess_json(const HessResult& r) {
   return doc;
 }
 
-std::string write_hess_json(const HessResult& r) { return hess_json(r).dump(2) + "\n"; }
+namespace {
+
+// The same document as hess_json, streamed (pretty_json.hpp): each object's keys in std::map order.
+void write_angles(detail::PrettyJson& w, const GazeDirection& g) {
+  w.begin_object();
+  w.key("az");
+  w.number(rad_to_deg(g.az));
+  w.key("el");
+  w.number(rad_to_deg(g.el));
+  w.end_object();
+}
+
+void write_eye(detail::PrettyJson& w, const EyePosition& e) {
+  w.begin_object();
+  w.key("az");
+  w.number(rad_to_deg(e.gaze.az));
+  w.key("el");
+  w.number(rad_to_deg(e.gaze.el));
+  w.key("torsion");
+  w.number(rad_to_deg(e.torsion));
+  w.end_object();
+}
+
+// The members of deviation_json (hd, hd_pd, torsion, vd, vd_pd), with `between` called where a
+// squint cell's "reachable" sorts (after hd_pd) — the object itself is opened by the caller.
+template <typename Between>
+void write_deviation_members(detail::PrettyJson& w, double hd, double vd, double torsion, const Between& between) {
+  w.key("hd");
+  w.number(rad_to_deg(hd));
+  w.key("hd_pd");
+  w.number(units::rad_to_pd(hd));
+  between();
+  w.key("torsion");
+  w.number(rad_to_deg(torsion));
+  w.key("vd");
+  w.number(rad_to_deg(vd));
+  w.key("vd_pd");
+  w.number(units::rad_to_pd(vd));
+}
+
+void write_point(detail::PrettyJson& w, const HessPoint& p) {
+  w.begin_object();
+  w.key("converged");
+  w.boolean(p.converged);
+  if (p.converged) {
+    w.key("deviation");
+    w.begin_object();
+    write_deviation_members(w, p.hd, p.vd, p.torsion, [] {});
+    w.end_object();
+  }
+  w.key("field");
+  w.string(p.field);
+  if (p.converged) {
+    if (!p.reachable) {
+      w.key("fixation_error_deg");
+      w.number(rad_to_deg(p.fixation_error));
+    }
+    w.key("fixing_eye");
+    write_eye(w, p.fixing_eye);
+    w.key("following_eye");
+    write_eye(w, p.following_eye);
+    w.key("intended");
+    write_angles(w, p.intended);
+  } else {
+    w.key("message");
+    w.string(p.message);
+  }
+  w.key("reachable");
+  w.boolean(p.reachable);
+  w.key("target");
+  write_angles(w, p.target);
+  w.end_object();
+}
+
+void write_squint_table(detail::PrettyJson& w, const SquintTable& t) {
+  w.begin_array();
+  for (size_t r = 0; r < 3; ++r) {
+    w.begin_array();
+    for (size_t k = 0; k < 3; ++k) {
+      const auto& c = t[r][k];
+      if (!(c && c->converged)) {
+        w.null();
+        continue;
+      }
+      w.begin_object();
+      w.key("az");
+      w.number(kSquintTableAzimuthsDeg[k]);
+      w.key("el");
+      w.number(kSquintTableElevationsDeg[r]);
+      write_deviation_members(w, c->hd, c->vd, c->torsion, [&] {
+        w.key("reachable");
+        w.boolean(c->reachable);
+      });
+      w.end_object();
+    }
+    w.end_array();
+  }
+  w.end_array();
+}
+
+void write_chart(detail::PrettyJson& w, const HessChart& ch, const SquintTable* table) {
+  w.begin_object();
+  w.key("fixing");
+  w.string(side_name(ch.fixing));
+  w.key("plotted");
+  w.string(side_name(ch.plotted));
+  w.key("points");
+  w.begin_array();
+  for (const HessPoint& p : ch.points) write_point(w, p);
+  w.end_array();
+  if (table) {
+    w.key("squint_table");
+    write_squint_table(w, *table);
+  }
+  w.end_object();
+}
+
+}  // namespace
+
+std::string write_hess_json(const HessResult& r) {
+  std::string out;
+  out.reserve(16384);
+  detail::PrettyJson w(out);
+  w.begin_object();
+  w.key("charts");
+  w.begin_array();
+  for (size_t i = 0; i < r.charts.size(); ++i) write_chart(w, r.charts[i], &r.squint_tables[i]);
+  w.end_array();
+  w.key("failures");
+  w.begin_array();
+  for (const HessFailure& f : r.failures) {
+    w.begin_object();
+    w.key("fixing");
+    w.string(side_name(f.fixing));
+    w.key("message");
+    w.string(f.message);
+    w.key("target");
+    write_angles(w, f.target);
+    w.end_object();
+  }
+  w.end_array();
+  w.key("head_tilt_deg");
+  w.number(units::rad_to_deg(r.head_tilt));
+  w.key("innervation_law");
+  w.string(r.innervation_law);
+  w.key("model");
+  w.string(r.model_name);
+  if (!r.overlay.empty()) {
+    w.key("overlay");
+    w.begin_array();
+    for (const HessChart& ch : r.overlay) write_chart(w, ch, nullptr);
+    w.end_array();
+    w.key("overlay_scenario");
+    w.string(r.overlay_scenario);
+  }
+  w.key("patient");
+  w.string(r.patient_id);
+  w.key("patient_name");
+  w.string(r.patient_name);
+  if (r.reading) {
+    w.key("reading");
+    w.begin_object();
+    w.key("direction");
+    w.string(r.reading->direction);
+    w.key("muscle");
+    w.string(r.reading->muscle);
+    w.key("paretic");
+    if (r.reading->paretic) w.string(side_name(*r.reading->paretic));
+    else w.null();
+    w.key("sentence");
+    w.string(r.reading->sentence);
+    w.key("significant");
+    w.boolean(r.reading->significant);
+    w.end_object();
+  }
+  w.key("scenario");
+  w.string(r.scenario);
+  w.key("units");
+  w.string(r.pd_units ? "pd" : "deg");
+  w.key("warnings");
+  w.begin_array();
+  for (const std::string& s : r.warnings) w.string(s);
+  w.end_array();
+  w.end_object();
+  // A NaN or infinity: hess_json throws the NonFiniteError naming its path, as before.
+  if (!w.finite()) return hess_json(r).dump(2) + "\n";
+  out += '\n';
+  return out;
+}
 
 void require_finite_result(const HessResult& r) {
   for (const auto* set : {&r.charts, &r.overlay})
