@@ -246,7 +246,8 @@ TEST(Innervation, WithoutTheMetabolicRateEveryOtherFieldIsTheSame) {
   InnervationOptions without = with_rate;
   without.compute_metabolic_rate = false;
   int unreachable = 0;
-  for (const EyeModel* eye : {&test::default_model().right, &weak})
+  const EyeModel* const eyes[] = {&test::default_model().right, &weak};
+  for (const EyeModel* eye : eyes)
     for (double h = -45; h <= 45; h += 15)
       for (double v = -30; v <= 30; v += 15)
         for (int fixed = 0; fixed < 2; ++fixed) {
