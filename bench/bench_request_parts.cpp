@@ -183,6 +183,16 @@ void BM_Prepared_ComputeHess(benchmark::State& state) {
 }
 BENCHMARK(BM_Prepared_ComputeHess)->Unit(benchmark::kMicrosecond);
 
+// The same for the chronic VI palsy example (r-vi-chronic, pre-op): 18 of its 34 chart points are
+// unreachable, decided by the original search (docs/benchmarks.md session 8).
+void BM_Prepared_ComputeHessUnreachable(benchmark::State& state) {
+  const PatientEyes eyes =
+      build_patient_eyes(prepared(), parse_patient_input(*builtin_patient_text("r-vi-chronic")).patient, "pre-op");
+  const auto targets = default_hess_targets();
+  for (auto _ : state) benchmark::DoNotOptimize(compute_hess(eyes, targets));
+}
+BENCHMARK(BM_Prepared_ComputeHessUnreachable)->Unit(benchmark::kMicrosecond);
+
 void BM_Prepared_RunHessRequest(benchmark::State& state) {
   HessRequest rq;
   rq.patient = parse_patient_input(patient_text());
