@@ -54,15 +54,27 @@ DualPoint dual_at(const BoxQp& qp, const Eigen::Vector3d& lambda) {
 
 }  // namespace
 
+// The zonotope test decides infeasibility exactly, but a dual that converges proves feasibility
+// (|A·a − r| <= tol with a in the box puts r within tol of every facet: n·r − h(n) <= −n·(A·a − r)),
+// so the test runs only for a dual not yet converged after this many iterations, or not at all:
+// the same result as testing first, bit for bit (the iterations are the same either way), without
+// the 15 facet normals of the test in the common case (~10 % of a Hess request's CPU).
+constexpr int kIterationsBeforeTest = 10;
+
 BoxQpResult solve_box_qp(const BoxQp& qp, double tol, int max_iterations) {
   BoxQpResult res;
-  bool degenerate = false;
-  const double violation = zonotope_violation(qp.A, qp.r, qp.lo, qp.hi, &degenerate);
-  if (!degenerate && violation > tol) return res;  // infeasible, exactly decided
+  bool degenerate = false, tested = false;
+  const auto infeasible = [&] {  // exactly decided
+    tested = true;
+    const double violation = zonotope_violation(qp.A, qp.r, qp.lo, qp.hi, &degenerate);
+    return !degenerate && violation > tol;
+  };
+  if (max_iterations <= kIterationsBeforeTest && infeasible()) return BoxQpResult{};
   res.feasible = true;
   Eigen::Vector3d lambda = Eigen::Vector3d::Zero();
   DualPoint p = dual_at(qp, lambda);
   for (int it = 0; it < max_iterations; ++it) {
+    if (it == kIterationsBeforeTest && !tested && infeasible()) return BoxQpResult{};
     res.iterations = it;
     if (p.grad.norm() <= tol) {
       res.converged = true;
@@ -94,6 +106,7 @@ BoxQpResult solve_box_qp(const BoxQp& qp, double tol, int max_iterations) {
     if (!moved) break;
   }
   if (!res.converged && p.grad.norm() <= tol) res.converged = true;
+  if (!res.converged && !tested && infeasible()) return BoxQpResult{};
   res.a = p.a;
   res.lambda = lambda;
   res.residual = p.grad.norm();
