@@ -91,6 +91,46 @@ TEST(Innervation, BoxQpSatisfiesKktOnRandomProblems) {
   EXPECT_GT(infeasible, 50);
 }
 
+// solve_box_qp runs the exact zonotope test only for a dual that has not converged after a few
+// iterations (a converged dual proves feasibility). Its verdict must still be the test's, on
+// feasible and infeasible problems alike, and on problems near the zonotope's boundary.
+TEST(Innervation, BoxQpFeasibilityIsTheZonotopeTestsVerdict) {
+  std::mt19937 rng(4242);
+  std::normal_distribution<double> n(0, 1);
+  std::uniform_real_distribution<double> u(0.2, 1.0), scale(0.9, 1.1);
+  int feasible = 0, infeasible = 0;
+  for (int k = 0; k < 3000; ++k) {
+    detail::BoxQp qp;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 6; ++j) qp.A(i, j) = 0.01 * n(rng);
+    detail::Vec6 a0;
+    for (int j = 0; j < 6; ++j) {
+      qp.w[j] = u(rng);
+      qp.c[j] = 0.3 * u(rng);
+      qp.lo[j] = 0;
+      qp.hi[j] = u(rng);
+      a0[j] = qp.hi[j] * (k % 2 ? scale(rng) : u(rng));  // odd k: around the box's corner, often just outside
+    }
+    qp.r = qp.A * a0;
+    const double tol = 1e-14;
+    bool degenerate = false;
+    const bool exact_infeasible = detail::zonotope_violation(qp.A, qp.r, qp.lo, qp.hi, &degenerate) > tol && !degenerate;
+    const detail::BoxQpResult r = detail::solve_box_qp(qp, tol);
+    if (exact_infeasible) {
+      EXPECT_FALSE(r.feasible) << k;
+      EXPECT_FALSE(r.converged) << k;
+      EXPECT_EQ(r.iterations, 0) << k;
+      EXPECT_EQ(r.a, detail::Vec6::Zero()) << k;
+      ++infeasible;
+    } else {
+      EXPECT_TRUE(r.feasible || (degenerate && !r.converged)) << k;
+      ++feasible;
+    }
+  }
+  EXPECT_GT(feasible, 500);
+  EXPECT_GT(infeasible, 500);
+}
+
 // Applying the answer to the plant holds the eye at the target (the torque is exactly zero there).
 TEST(Innervation, AnswerHoldsTheTargetInStatics) {
   const EyeModel& eye = test::default_model().right;
