@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../../../clinical/src/serialize/hess_json.hpp"
+#include "example_requests.hpp"
 #include "eyesim/clinical/serialize.hpp"
 #include "eyesim/clinical/service_hess.hpp"
 #include "eyesim/engine/errors.hpp"
@@ -22,19 +23,11 @@ namespace {
 std::string dumped(const HessResult& r) { return hess_json(r).dump(2) + "\n"; }
 
 TEST(HessJsonWriter, EveryExamplePatientIsTheDocumentsDumpByteForByte) {
-  for (const std::string& id : builtin_patient_ids()) {
-    HessRequest rq;
-    rq.patient = load_patient_input(id);
-    std::vector<std::string> scenarios = {"pre-op"};
-    for (const auto& [name, s] : rq.patient.patient.scenarios) scenarios.push_back(name);
-    for (const std::string& scenario : scenarios) {
-      rq.scenario = scenario;
-      rq.overlay_scenario = scenarios.size() > 1 && scenario == "pre-op" ? std::optional(scenarios[1]) : std::nullopt;
-      rq.pd_units = scenarios.size() % 2 == 0;
-      const HessResult r = run_hess_request(rq);
-      EXPECT_EQ(write_hess_json(r), dumped(r)) << id << " " << scenario;
-    }
-  }
+  test::for_each_example_request([](HessRequest& rq, const std::string& label) {
+    rq.pd_units = rq.patient.patient.scenarios.size() % 2 == 1;  // with pre-op an even number of charts sets: PD
+    const HessResult r = run_hess_request(rq);
+    EXPECT_EQ(write_hess_json(r), dumped(r)) << label;
+  });
   HessRequest rq;
   rq.patient = load_patient_input("l-iv-palsy");
   rq.options.head_tilt = units::deg_to_rad(-20);

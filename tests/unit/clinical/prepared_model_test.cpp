@@ -6,6 +6,8 @@
 
 #include <cstring>
 
+#include "example_requests.hpp"
+
 #include "eyesim/clinical/prepared_model.hpp"
 #include "eyesim/clinical/serialize.hpp"
 #include "eyesim/clinical/service_batch.hpp"
@@ -66,17 +68,9 @@ const PreparedModels& models() {
 // Every example patient, pre-op and every scenario, with the overlay of its first scenario: the
 // prepared path's charts are the unprepared path's, bit for bit.
 TEST(PreparedModel, EveryExamplePatientChartsBitForBitAsWithoutIt) {
-  for (const std::string& id : builtin_patient_ids()) {
-    HessRequest rq;
-    rq.patient = load_patient_input(id);
-    std::vector<std::string> scenarios = {"pre-op"};
-    for (const auto& [name, s] : rq.patient.patient.scenarios) scenarios.push_back(name);
-    for (const std::string& scenario : scenarios) {
-      rq.scenario = scenario;
-      rq.overlay_scenario = scenarios.size() > 1 && scenario == "pre-op" ? std::optional(scenarios[1]) : std::nullopt;
-      expect_same(run_hess_request(models(), rq), run_hess_request(rq), id + " " + scenario);
-    }
-  }
+  test::for_each_example_request([](const HessRequest& rq, const std::string& label) {
+    expect_same(run_hess_request(models(), rq), run_hess_request(rq), label);
+  });
 }
 
 // The prepared drives are only for the clinic's law without head tilt; any other request (a
