@@ -34,19 +34,13 @@ constexpr int kSensitivityHalvings = 20;
 Eigen::Vector2d vec(const GazeDirection& g) { return {g.az, g.el}; }
 GazeDirection gaze(const Eigen::Vector2d& v) { return {v[0], v[1]}; }
 
-// The reference command for gaze c: the prepared drive d's when there is one, else computed into
+// The reference command for gaze c: the prepared one when `prepared` has it, else computed into
 // `computed`.
 const InnervationResult& command(const PatientEye& eye, const GazeDirection& c, const HessOptions& o,
-                                 const PreparedDrive* d, InnervationResult& computed) {
-  if (d) return d->command;
-  const double roll = counter_roll(eye.model.side, o);
-  const InnervationOptions law = hess_command_options(o);
-  if (roll == 0) {
-    computed = innervate_gaze(eye.reference, c, TorsionRule::Listing, law);
-  } else {
-    const FickAngles q = fick_from_gaze(eye.model.side, c, 0.0);
-    computed = innervate_gaze(eye.reference, c, TorsionRule::Fixed, law, compute_listing_torsion(q.h, q.v) + roll);
-  }
+                                 const PreparedEye* prepared, InnervationResult& computed) {
+  if (prepared)
+    if (const InnervationResult* u = prepared->find_command(c)) return *u;
+  computed = reference_command(eye, c, o);
   return computed;
 }
 
@@ -55,7 +49,7 @@ const InnervationResult& command(const PatientEye& eye, const GazeDirection& c, 
 bool activations_for(const PatientEye& eye, const GazeDirection& c, const HessOptions& o, const PreparedEye* prepared,
                      MuscleActivations& a) {
   InnervationResult computed;
-  const InnervationResult& u = command(eye, c, o, prepared ? prepared->find(c) : nullptr, computed);
+  const InnervationResult& u = command(eye, c, o, prepared, computed);
   if (u.status == InnervationStatus::SolverFailed) return false;
   a = route_innervation(eye, u.activations);
   return true;
@@ -130,8 +124,7 @@ IntendedGaze search_with_drive_differences(const PatientEye& fe, const Eigen::Ve
     Eigen::Matrix2d J;
     bool ok = true;
     for (int k = 0; k < 2; ++k) {
-      Eigen::Vector2d cp = r.c;
-      cp[k] += kFdStep;
+      const Eigen::Vector2d cp = vec(fd_probe_gaze(gaze(r.c), k));
       const Settled sp = drive(fe, gaze(cp), o, &s.pose, fp, ColdStart::Primary);
       ok = ok && sp.converged;
       J.col(k) = (vec(sp.gaze) - vec(s.gaze)) / kFdStep;
@@ -167,8 +160,7 @@ IntendedGaze search_with_sensitivity(const PatientEye& fe, const Eigen::Vector2d
     Mat6x2 da_dc;
     bool ok = true;
     for (int k = 0; k < 2; ++k) {
-      Eigen::Vector2d cp = r.c;
-      cp[k] += kFdStep;
+      const Eigen::Vector2d cp = vec(fd_probe_gaze(gaze(r.c), k));
       MuscleActivations ap;
       ok = ok && activations_for(fe, gaze(cp), o, fp, ap);
       for (int i = 0; i < kNumMuscles; ++i) da_dc(i, k) = (ap.values[i] - s.activations.values[i]) / kFdStep;
@@ -196,7 +188,7 @@ Settled drive(const PatientEye& eye, const GazeDirection& c, const HessOptions& 
     return Settled{d->settled, d->pose, d->settled_gaze, d->activations};
   Settled s;
   InnervationResult computed;
-  const InnervationResult& u = command(eye, c, o, d, computed);
+  const InnervationResult& u = command(eye, c, o, prepared, computed);
   if (u.status == InnervationStatus::SolverFailed) return s;
   const MuscleActivations a = route_innervation(eye, u.activations);
   const FickAngles* start = warm ? warm : cold == ColdStart::CommandPose ? &u.pose : nullptr;
@@ -210,6 +202,20 @@ Settled drive(const PatientEye& eye, const GazeDirection& c, const HessOptions& 
   for (Muscle m : kAllMuscles)
     s.dG_da.col(static_cast<int>(m)) = e.muscles[m].tension.dtension_dactivation * e.muscles[m].path.dlength_dq;
   return s;
+}
+
+InnervationResult reference_command(const PatientEye& eye, const GazeDirection& c, const HessOptions& o) {
+  const double roll = counter_roll(eye.model.side, o);
+  const InnervationOptions law = hess_command_options(o);
+  if (roll == 0) return innervate_gaze(eye.reference, c, TorsionRule::Listing, law);
+  const FickAngles q = fick_from_gaze(eye.model.side, c, 0.0);
+  return innervate_gaze(eye.reference, c, TorsionRule::Fixed, law, compute_listing_torsion(q.h, q.v) + roll);
+}
+
+GazeDirection fd_probe_gaze(const GazeDirection& c, int k) {
+  GazeDirection p = c;
+  (k == 0 ? p.az : p.el) += kFdStep;
+  return p;
 }
 
 InnervationOptions hess_command_options(const HessOptions& o) {
@@ -230,7 +236,7 @@ IntendedGaze find_intended_gaze(const PatientEye& fixing, const Eigen::Vector2d&
 PreparedDrive compute_prepared_drive(const PatientEye& eye, const GazeDirection& c) {
   PreparedDrive d;
   d.gaze = c;
-  d.command = innervate_gaze(eye.reference, c, TorsionRule::Listing, hess_command_options(HessOptions{}));
+  d.command = reference_command(eye, c, HessOptions{});
   const Settled s = drive(eye, c, HessOptions{}, nullptr, nullptr, ColdStart::CommandPose);
   d.settled = s.converged;
   d.pose = s.pose;

@@ -40,6 +40,15 @@ struct Settled {
 Settled drive(const PatientEye& eye, const GazeDirection& c, const HessOptions& o, const FickAngles* warm,
               const PreparedEye* prepared, ColdStart cold);
 
+/// The reference command for gaze c [rad, head frame] on `eye`'s healthy reference: Listing torsion
+/// plus the options' counter-roll, the options' law without the metabolic rate. Never prepared
+/// (what a prepared command is computed with).
+InnervationResult reference_command(const PatientEye& eye, const GazeDirection& c, const HessOptions& o);
+
+/// c moved by the forward-difference step of step (A)'s Jacobians (1e-4 rad) in az (k = 0) or el
+/// (k = 1): the gaze whose command both searches difference against c's.
+GazeDirection fd_probe_gaze(const GazeDirection& c, int k);
+
 /// Step (A): the intended gaze c that brings eye F onto target T (gaze_F(c) = T), or as close as the
 /// search got. `err` = |gaze_F − T| [rad]; `from_primary`: the drives the answer came from started
 /// from ColdStart::Primary (the following eye's drive is then started the same way).

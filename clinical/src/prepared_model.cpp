@@ -20,6 +20,13 @@ const PreparedDrive* PreparedEye::find(const GazeDirection& gaze) const {
   return nullptr;
 }
 
+const InnervationResult* PreparedEye::find_command(const GazeDirection& gaze) const {
+  if (const PreparedDrive* d = find(gaze)) return &d->command;
+  for (const PreparedCommand& p : probes)
+    if (same_bits(p.gaze.az, gaze.az) && same_bits(p.gaze.el, gaze.el)) return &p.command;
+  return nullptr;
+}
+
 bool uses_prepared_law(const HessOptions& o) {
   // Every field of InnervationOptions (innervation.hpp): a field added there must be added here.
   // Except compute_metabolic_rate: the Hess procedure turns it off for every command, prepared or not
@@ -54,7 +61,13 @@ std::shared_ptr<const PreparedModel> prepare_model(const std::string& name) {
     PreparedEye& p = side == Side::Right ? m->right : m->left;
     p.reference = e.reference;
     p.primary_command = e.innervation.primary_command;
-    for (const HessTarget& t : targets) p.drives.push_back(detail::compute_prepared_drive(e, t.target));
+    for (const HessTarget& t : targets) {
+      p.drives.push_back(detail::compute_prepared_drive(e, t.target));
+      for (int k = 0; k < 2; ++k) {
+        const GazeDirection probe = detail::fd_probe_gaze(t.target, k);
+        p.probes.push_back({probe, detail::reference_command(e, probe, HessOptions{})});
+      }
+    }
   }
   return m;
 }

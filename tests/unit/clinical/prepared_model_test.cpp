@@ -122,6 +122,22 @@ TEST(PreparedModel, EyesTakeThePreparedReferenceOnlyWhenTheyKeepTheModelsGlobe) 
   GazeDirection off = default_hess_targets()[3].target;
   off.az = std::nextafter(off.az, 1.0);
   EXPECT_EQ(pm->right.find(off), nullptr);
+  // Two probe commands per target, the search's first forward differences (T + 1e-4 rad in az, in
+  // el), each bit for bit the command the unprepared search computes there; found by exact bits only.
+  EXPECT_EQ(pm->right.probes.size(), 2 * default_hess_targets().size());
+  for (const HessTarget& t : default_hess_targets())
+    for (const GazeDirection probe : {GazeDirection{t.target.az + 1e-4, t.target.el}, GazeDirection{t.target.az, t.target.el + 1e-4}}) {
+      const InnervationResult* u = pm->right.find_command(probe);
+      ASSERT_NE(u, nullptr) << t.target.az << " " << t.target.el;
+      InnervationOptions law = clinic_innervation_law();
+      law.compute_metabolic_rate = false;
+      const InnervationResult v = innervate_gaze(pm->right.reference, probe, TorsionRule::Listing, law);
+      for (Muscle m : kAllMuscles) expect_same(u->activations[m], v.activations[m], "probe command");
+    }
+  GazeDirection probe_off{off.az + 1e-4, off.el};
+  EXPECT_EQ(pm->right.find_command(probe_off), nullptr);
+  EXPECT_EQ(&pm->right.find_command(default_hess_targets()[3].target)->activations,
+            &pm->right.find(default_hess_targets()[3].target)->command.activations);
   EXPECT_EQ(models().find("no-such-model"), nullptr);
   EXPECT_EQ(models().find(""), models().find(default_model_name()));
 }

@@ -37,13 +37,25 @@ struct PreparedDrive {
   MuscleActivations activations{};  ///< what its muscles received (route_innervation of `command`)
 };
 
+/// The reference command at a gaze Hess step (A) asks for on every patient besides the targets:
+/// a default target moved by the search's forward-difference step in az or in el (the first
+/// Jacobian of both searches starts at c = T, hess_drive.hpp fd_probe_gaze). Only the command: a
+/// probe's equilibrium starts from the patient's own pose.
+struct PreparedCommand {
+  GazeDirection gaze;         ///< fd_probe_gaze(target, k), bit for bit [rad, head frame]
+  InnervationResult command;  ///< as PreparedDrive::command, at `gaze`
+};
+
 /// One eye of a prepared model.
 struct PreparedEye {
   EyeModel reference;                  ///< the model's eye, finalized: the healthy reference
   MuscleActivations primary_command{};  ///< u0: the reference's primary-position command, clinic's law
   std::vector<PreparedDrive> drives;    ///< one per default Hess target, in default_hess_targets() order
+  std::vector<PreparedCommand> probes;  ///< two per default Hess target (k = 0 az, 1 el), in the same order
   /// The drive of `gaze` if it is bit for bit a prepared target (same az, el and signs), else null.
   const PreparedDrive* find(const GazeDirection& gaze) const;
+  /// The reference command at `gaze` if it is bit for bit a target's or a probe's, else null.
+  const InnervationResult* find_command(const GazeDirection& gaze) const;
 };
 
 /// One base model, prepared.
@@ -74,7 +86,7 @@ class PreparedModels {
 /// Loads the built-in model `name` (load_model) and prepares it: both healthy eyes built as
 /// build_patient_eyes builds an eye without edits, u0, and the drives of the default Hess targets.
 /// Throws InputError("/model", ...) for an unknown name. Cost: one model load and 2 × 17 reference
-/// innervations and equilibria (a few ms).
+/// innervations and equilibria and 2 × 34 probe commands (a few ms).
 std::shared_ptr<const PreparedModel> prepare_model(const std::string& name);
 /// Every built-in model (builtin_model_names()), prepared.
 PreparedModels prepare_builtin_models();
