@@ -13,6 +13,7 @@ void build_muscle_curves(MuscleParameters& m) {
   m.curves.active_force_length = make_active_force_length_curve(m.active_force_length);
   m.curves.passive_force_length = make_passive_force_length_curve(m.passive_force_length);
   m.curves.force_velocity = make_force_velocity_curve(m.force_velocity);
+  m.curves.force_velocity_at_rest = m.curves.force_velocity(0.0);
   m.curves.tendon_force_length = make_tendon_force_length_curve(m.tendon_force_length);
   m.curves.built = true;
   m.curves.built_active_force_length = m.active_force_length;

@@ -28,7 +28,7 @@ MuscleTension compute_muscle_tension(const MuscleParameters& m, double path_leng
   // A buckled tendon transmits no fibre velocity (OpenSim: v_f = 0, f_V = 1).
   const double v_norm =
       out.buckled ? 0.0 : lengthening_speed / (m.max_contraction_velocity * l_opt);
-  out.force_velocity = m.curves.force_velocity(v_norm);
+  out.force_velocity = v_norm == 0 ? m.curves.force_velocity_at_rest : m.curves.force_velocity(v_norm);
   out.active_force_length = fl.y;
   out.passive_force = fpe.y;
   const double F = m.max_isometric_force;

@@ -21,6 +21,9 @@ struct MuscleCurves {
   SmoothSegmentedCurve passive_force_length;  ///< f_PE(l/l_opt)
   SmoothSegmentedCurve force_velocity;        ///< f_V(v/(v_max·l_opt)), v < 0 shortening
   SmoothSegmentedCurve tendon_force_length;   ///< f_T(l_t/l_ts), used only with an elastic tendon
+  /// force_velocity(0): f_V of a fibre at rest, bit for bit, kept because the statics (every
+  /// equilibrium, torque balance and innervation) evaluate the muscles at zero speed only.
+  double force_velocity_at_rest = 1;
   /// The parameter sets the curves were built from (set by build_muscle_curves): finalize_eye_model
   /// rebuilds only when a muscle's parameters differ from them, so re-finalizing an edited model
   /// (whose edits never touch the curves) costs no curve construction.

@@ -1,6 +1,8 @@
 // Hill muscle with a rigid tendon (engine/src/plant/muscle.cpp).
 #include "eyesim/engine/muscle.hpp"
 
+#include "eyesim/engine/finalize.hpp"
+
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -27,6 +29,24 @@ TEST(Muscle, TensionIsPassivePlusActive) {
   EXPECT_NEAR(active.tension - relaxed.tension, 0.5 * m.max_isometric_force * m.curves.active_force_length(1.1),
               1e-15);
   EXPECT_NEAR(active.dtension_dactivation, m.max_isometric_force * m.curves.active_force_length(1.1), 1e-15);
+}
+
+// The statics read f_V(0) from the curves' cache: it is the curve's value at rest, also after an
+// edit of the force–velocity parameters re-finalizes the eye, and a moving fibre still reads the curve.
+TEST(Muscle, ForceVelocityAtRestIsTheCurvesValue) {
+  EyeModel eye = test::default_model().right;
+  const MuscleParameters& m = eye.muscle(Muscle::LR);
+  EXPECT_EQ(m.curves.force_velocity_at_rest, m.curves.force_velocity(0.0));
+  eye.muscles[Muscle::LR].force_velocity.max_eccentric_velocity_force_multiplier = 1.8;
+  eye.muscles[Muscle::LR].force_velocity.isometric_slope = 3.0;
+  eye.muscles[Muscle::LR].force_velocity.concentric_slope_near_vmax = 0.2;
+  finalize_eye_model(eye);
+  EXPECT_EQ(m.curves.force_velocity_at_rest, m.curves.force_velocity(0.0));
+  const double L = length_for(m, 1.0);
+  EXPECT_EQ(compute_muscle_tension(m, L, 0.5, 0.0).force_velocity, m.curves.force_velocity(0.0));
+  const double v = -0.1 * m.max_contraction_velocity * m.optimal_fiber_length;
+  EXPECT_EQ(compute_muscle_tension(m, L, 0.5, v).force_velocity, m.curves.force_velocity(-0.1));
+  EXPECT_LT(m.curves.force_velocity(-0.1), m.curves.force_velocity_at_rest);
 }
 
 TEST(Muscle, LengthDerivativeMatchesFiniteDifferences) {
