@@ -70,6 +70,27 @@ void check_activations(const EyeModel& eye, const MuscleActivations& a) {
   }
 }
 
+// The modified Newton step −H̃⁻¹·G: H = Σ λ_i v_i v_iᵀ with each λ_i replaced by max(|λ_i|, δ),
+// δ = 1e-8 + 1e-6·max|λ|, so the step is a descent direction of V even where H is indefinite.
+// Where every λ_i >= δ that is the Newton step −H⁻¹·G, solved by Cholesky (most steps: the eye
+// near an equilibrium is stable). The test needs no eigenvalues: for H > 0,
+// λ_min >= det H / ‖H‖_F² and max|λ| <= ‖H‖_F, so det H >= (1e-8 + 1e-6·‖H‖_F)·‖H‖_F² implies it.
+// Otherwise the eigendecomposition. The two agree to rounding (~1e-16 relative).
+Vec3 newton_step(const Mat3& H, const Vec3& G) {
+  const Eigen::LLT<Mat3> llt(H);
+  const double fro = H.norm();
+  if (llt.info() == Eigen::Success && H.determinant() >= (1e-8 + 1e-6 * fro) * fro * fro) return -llt.solve(G);
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(H);
+  const Vec3 lam = eig.eigenvalues();
+  const double delta = 1e-8 + 1e-6 * lam.cwiseAbs().maxCoeff();
+  Vec3 step = Vec3::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 v = eig.eigenvectors().col(i);
+    step -= v * (v.dot(G) / std::max(std::abs(lam[i]), delta));
+  }
+  return step;
+}
+
 Vec3 to_vec(const FickAngles& q) { return {q.h, q.v, q.t}; }
 FickAngles to_fick(const Vec3& x) { return {x[0], x[1], x[2]}; }
 
@@ -91,16 +112,7 @@ EquilibriumResult solve_equilibrium(const EyeModel& eye, const MuscleActivations
       break;
     }
     if (it == opt.max_iterations) break;
-    // Modified Newton: H = Σ λ_i v_i v_iᵀ with each λ_i replaced by max(|λ_i|, δ), so the step is
-    // a descent direction of V even where H is indefinite (and equals Newton where H > 0).
-    const Eigen::SelfAdjointEigenSolver<Mat3> eig(ev.hessian);
-    const Vec3 lam = eig.eigenvalues();
-    const double delta = 1e-8 + 1e-6 * lam.cwiseAbs().maxCoeff();
-    Vec3 step = Vec3::Zero();
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 v = eig.eigenvectors().col(i);
-      step -= v * (v.dot(ev.gradient) / std::max(std::abs(lam[i]), delta));
-    }
+    Vec3 step = newton_step(ev.hessian, ev.gradient);
     const double biggest = step.cwiseAbs().maxCoeff();
     if (biggest > opt.max_step) step *= opt.max_step / biggest;
     const double slope = ev.gradient.dot(step);  // < 0
