@@ -70,11 +70,15 @@ Compressed compress_rows(int width, int height, bool rgba, const std::function<c
       std::memcpy(dst + 1, src, row_bytes);
       continue;
     }
-    for (int x = 0; x < width; ++x) {
-      dst[1 + 3 * x] = src[4 * x];
-      dst[2 + 3 * x] = src[4 * x + 1];
-      dst[3 + 3 * x] = src[4 * x + 2];
-    }
+    // Each pixel's 4 bytes are copied whole and the next pixel overwrites the alpha byte: a word
+    // move per pixel instead of three byte moves (the RGBA→RGB copy was ~4 % of an anatomy frame).
+    // The last pixel's alpha would land on the next row's filter byte, so it is copied bytewise.
+    std::uint8_t* d = dst + 1;
+    for (int x = 0; x + 1 < width; ++x) std::memcpy(d + 3 * x, src + 4 * x, 4);
+    const int last = width - 1;
+    d[3 * last] = src[4 * last];
+    d[3 * last + 1] = src[4 * last + 1];
+    d[3 * last + 2] = src[4 * last + 2];
   }
   const std::unique_ptr<libdeflate_compressor, CompressorDeleter> c(libdeflate_alloc_compressor(kCompressionLevel));
   if (!c) throw std::runtime_error("encode_png: libdeflate_alloc_compressor failed");
