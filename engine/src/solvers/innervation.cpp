@@ -1,5 +1,6 @@
 #include "eyesim/engine/innervation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -116,11 +117,20 @@ detail::BoxQp make_qp(const TorqueBalance& tb, const EyeModel& eye, const Innerv
   return qp;
 }
 
-bool is_feasible(const EyeModel& eye, const FickAngles& q, double tol) {
-  const TorqueBalance tb = compute_torque_balance(eye, q);
+// The zonotope test of a pose's torque balance: the largest facet violation and the verdict
+// (feasible: violation <= tol, or a degenerate A, where the test is not decisive).
+struct Reach {
+  TorqueBalance tb;
+  double violation = 0;
+  bool feasible = false;
+};
+Reach reach_of(const EyeModel& eye, const TorqueBalance& tb, double tol) {
   bool degenerate = false;
   const double v = detail::zonotope_violation(tb.A, -tb.b, Vec6::Zero(), caps_of(eye), &degenerate);
-  return v <= tol || degenerate;
+  return {tb, v, v <= tol || degenerate};
+}
+Reach reach_at(const EyeModel& eye, const FickAngles& q, double tol) {
+  return reach_of(eye, compute_torque_balance(eye, q), tol);
 }
 
 double objective_value(const InnervationOptions& o, const EyeModel& eye, const TorqueBalance& tb, const Vec6& a) {
@@ -139,11 +149,12 @@ double objective_value(const InnervationOptions& o, const EyeModel& eye, const T
   return f;
 }
 
-// Solves at one fixed pose; status Solved, Unreachable (infeasible) or SolverFailed.
-InnervationResult solve_fixed_pose(const EyeModel& eye, const FickAngles& q, const InnervationOptions& o) {
+// Solves at one fixed pose q whose torque balance is tb; status Solved, Unreachable (infeasible)
+// or SolverFailed.
+InnervationResult solve_at(const EyeModel& eye, const FickAngles& q, const TorqueBalance& tb,
+                           const InnervationOptions& o) {
   InnervationResult res;
   res.target = res.pose = q;
-  const TorqueBalance tb = compute_torque_balance(eye, q);
   const bool use_ipopt = o.solver == InnervationSolver::Ipopt ||
                          (o.solver == InnervationSolver::Auto && o.objective == InnervationObjective::Metabolic);
   if (o.solver == InnervationSolver::ActiveSet && o.objective == InnervationObjective::Metabolic)
@@ -195,7 +206,7 @@ InnervationResult solve_fixed_pose(const EyeModel& eye, const FickAngles& q, con
       InnervationOptions eff = o;
       eff.objective = InnervationObjective::Effort;
       eff.solver = InnervationSolver::ActiveSet;
-      const InnervationResult e = solve_fixed_pose(eye, q, eff);
+      const InnervationResult e = solve_at(eye, q, tb, eff);
       if (e.solved())
         for (int i = 0; i < 6; ++i) p.start[i] = std::clamp(e.activations.values[i], 1e-3, cap[i]);
     }
@@ -227,26 +238,87 @@ InnervationResult solve_fixed_pose(const EyeModel& eye, const FickAngles& q, con
   return res;
 }
 
+InnervationResult solve_fixed_pose(const EyeModel& eye, const FickAngles& q, const InnervationOptions& o) {
+  return solve_at(eye, q, compute_torque_balance(eye, q), o);
+}
+
+// The bisection of the nearest reachable pose along `path` (path(0) feasible, path(1) not): the
+// s = k/2ⁿ with path(s) feasible and path(s + 2⁻ⁿ) not, n the first depth at which 2⁻ⁿ·span <=
+// kNearestTolerance. Where feasibility along the path changes once (the reachable set seen from
+// primary position), that cell is unique and is the one plain bisection from [0, 1] ends in; so
+// the cell is found from a guess instead: regula falsi (Illinois) on the zonotope violation, which
+// is continuous in s, then the guessed cell's two ends and steps doubling away from them until the
+// boundary is bracketed, then bisection over the cells left (none, nearly always: 6 torque balances
+// where plain bisection takes ~14). Returns s, with `lo` the test at path(s) (its torque balance).
+// r0, r1: the tests at path(0) (feasible) and path(1).
+double nearest_reachable_fraction(const EyeModel& eye, const std::function<FickAngles(double)>& path, double tol,
+                                  double span, const Reach& r0, const Reach& r1, Reach& lo) {
+  int n = 0;
+  for (double w = 1; w * span > kNearestTolerance; w *= 0.5) ++n;
+  const double cells = std::ldexp(1.0, n);
+  double lo_k = 0, hi_k = cells;  // cell indices: path(lo_k/2ⁿ) feasible, path(hi_k/2ⁿ) not
+  lo = r0;
+  auto feasible_at = [&](double k) {
+    Reach r = reach_at(eye, path(std::ldexp(k, -n)), tol);
+    if (!r.feasible) {
+      hi_k = k;
+      return false;
+    }
+    lo_k = k;
+    lo = std::move(r);
+    return true;
+  };
+  if (!r1.feasible && r0.violation - tol < 0 && r1.violation - tol > 0 && n > 2) {
+    double a = 0, b = 1, ga = r0.violation - tol, gb = r1.violation - tol;
+    int side = 0;
+    double guess = -1;
+    for (int it = 0; it < 8 && (b - a) * cells > 1; ++it) {
+      const double s = (a * gb - b * ga) / (gb - ga);
+      const bool settled = std::abs(s - guess) * cells < 0.25;
+      guess = s;
+      if (settled) break;
+      const double g = reach_at(eye, path(s), tol).violation - tol;
+      if (g <= 0) {
+        a = s, ga = g;
+        if (side == -1) gb *= 0.5;
+        side = -1;
+      } else {
+        b = s, gb = g;
+        if (side == 1) ga *= 0.5;
+        side = 1;
+      }
+    }
+    const double k = std::clamp(std::floor((guess >= 0 ? guess : 0.5 * (a + b)) * cells), 0.0, cells - 1);
+    // The guessed cell's ends, then steps doubling away from it until the boundary is bracketed.
+    if (k > lo_k && k < hi_k && feasible_at(k)) {
+      for (double step = 1; k + step < hi_k && feasible_at(k + step); step *= 2) {}
+    } else {
+      for (double step = 1; k - step > lo_k && !feasible_at(k - step); step *= 2) {}
+    }
+  }
+  while (hi_k - lo_k > 1) feasible_at(std::floor(0.5 * (lo_k + hi_k)));
+  return std::ldexp(lo_k, -n);
+}
+
 // Unreachable target: bisection on s in [0, 1] along `path` (path(0) = primary position,
 // path(1) = target) for the most eccentric feasible pose, then its innervation.
 InnervationResult solve_with_nearest(const EyeModel& eye, const std::function<FickAngles(double)>& path,
                                      const InnervationOptions& o) {
-  InnervationResult res = solve_fixed_pose(eye, path(1.0), o);
-  if (res.status != InnervationStatus::Unreachable || !o.find_nearest_if_unreachable) return res;
   const FickAngles target = path(1.0);
-  if (!is_feasible(eye, path(0.0), o.tolerance)) {
+  const TorqueBalance tb_target = compute_torque_balance(eye, target);
+  InnervationResult res = solve_at(eye, target, tb_target, o);
+  if (res.status != InnervationStatus::Unreachable || !o.find_nearest_if_unreachable) return res;
+  const Reach r0 = reach_at(eye, path(0.0), o.tolerance);
+  if (!r0.feasible) {
     res.reach_fraction = 0;
     res.has_nearest = false;
     res.solver_status += "; primary position is not reachable either";
     return res;
   }
-  double lo = 0, hi = 1;
   const double span = std::max({std::abs(target.h), std::abs(target.v), std::abs(target.t)});
-  while ((hi - lo) * span > kNearestTolerance) {
-    const double mid = 0.5 * (lo + hi);
-    (is_feasible(eye, path(mid), o.tolerance) ? lo : hi) = mid;
-  }
-  InnervationResult near = solve_fixed_pose(eye, path(lo), o);
+  Reach at_lo;
+  const double lo = nearest_reachable_fraction(eye, path, o.tolerance, span, r0, reach_of(eye, tb_target, o.tolerance), at_lo);
+  InnervationResult near = solve_at(eye, path(lo), at_lo.tb, o);
   near.target = target;
   near.reach_fraction = lo;
   near.has_nearest = near.status == InnervationStatus::Solved;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <thread>
 
@@ -171,6 +173,48 @@ TEST(Innervation, ReciprocalInnervationAlongAHorizontalSweep) {
     EXPECT_GT(first_lr - last_lr, 0.3);
     EXPECT_GT(last_mr - first_mr, 0.3);
   }
+}
+
+// The nearest reachable pose is the cell plain bisection from [0, 1] ends in (the search the cell
+// guess replaced in session 9, written out here as it was): bit for bit the same reach fraction,
+// over palsied eyes and targets in every direction, most of them out of reach.
+double plain_bisection_fraction(const EyeModel& eye, const FickAngles& target, double tol) {
+  detail::Vec6 caps;
+  for (Muscle m : kAllMuscles) caps[static_cast<int>(m)] = eye.muscles[m].activation_cap;
+  auto feasible = [&](double s) {
+    const TorqueBalance tb = compute_torque_balance(eye, FickAngles{s * target.h, s * target.v, s * target.t});
+    bool degenerate = false;
+    const double v = detail::zonotope_violation(tb.A, -tb.b, detail::Vec6::Zero(), caps, &degenerate);
+    return v <= tol || degenerate;
+  };
+  const double span = std::max({std::abs(target.h), std::abs(target.v), std::abs(target.t)});
+  double lo = 0, hi = 1;
+  while ((hi - lo) * span > deg(0.01)) {
+    const double mid = 0.5 * (lo + hi);
+    (feasible(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+TEST(Innervation, NearestReachablePoseIsPlainBisectionsCell) {
+  int unreachable = 0;
+  for (const auto& [muscle, cap] : {std::pair{Muscle::LR, 0.02}, std::pair{Muscle::LR, 0.15}, std::pair{Muscle::MR, 0.1},
+                                    std::pair{Muscle::SR, 0.05}, std::pair{Muscle::SO, 0.0}, std::pair{Muscle::IO, 0.3}}) {
+    EyeModel eye = test::default_model().right;
+    eye.muscles[muscle].activation_cap = cap;
+    for (int k = 0; k < 16; ++k) {
+      const double dir = 2 * M_PI * k / 16;
+      for (const double ecc : {25.0, 38.0, 50.0}) {
+        const FickAngles target{deg(ecc) * std::cos(dir), deg(ecc) * std::sin(dir), deg(2.0 * (k % 3) - 2.0)};
+        const InnervationResult r = min_effort_innervation(eye, target);
+        if (r.status != InnervationStatus::Unreachable || !r.has_nearest) continue;
+        ++unreachable;
+        EXPECT_EQ(r.reach_fraction, plain_bisection_fraction(eye, target, InnervationOptions{}.tolerance))
+            << muscle_name(muscle) << " cap " << cap << " dir " << k << " ecc " << ecc;
+      }
+    }
+  }
+  EXPECT_GT(unreachable, 100);
 }
 
 // A cap too low (a near-complete lateral-rectus palsy) makes far abduction unreachable: the answer says so and
