@@ -2,7 +2,8 @@
 // keep-alive connection, change a patient's parameters request by request (a slider moving: the
 // severity of a VI palsy and an MR recession sweep) and time the Hess round trip (POST /api/hess
 // with the unsaved patient, the UI's hot path), then of an anatomy frame 640×480 (POST /api/render)
-// for a moving gaze. Prints p50/p95/p99/max.
+// for a moving gaze. Prints p50/p95/p99/max. Before each C-client run, C clients send 2 requests
+// each, reported on their own line: a server's first concurrent frames create its GL contexts.
 //
 // An in-process server on a free 127.0.0.1 port with a temporary store, or --port P for a running
 // `eyesim serve` on 127.0.0.1. All traffic goes to 127.0.0.1; bounded by --requests per client
@@ -146,6 +147,8 @@ int main(int argc, char** argv) {
   if (only != "anatomy") {
     load(port, 1, 5, seconds, "/api/hess", hess_body);  // warm-up (catalogue of models, first solves)
     report("Hess round trip, 1 client", load(port, 1, requests, seconds, "/api/hess", hess_body));
+    std::snprintf(label, sizeof label, "Hess, %d clients, first 2 each", clients);
+    report(label, load(port, clients, 2, seconds, "/api/hess", hess_body));
     std::snprintf(label, sizeof label, "Hess round trip, %d clients", clients);
     report(label, load(port, clients, requests, seconds, "/api/hess", hess_body));
   }
@@ -160,6 +163,12 @@ int main(int argc, char** argv) {
   if (only != "hess") {
     load(port, 1, 3, seconds, "/api/render", anatomy_body);
     report("anatomy 640x480 round trip, 1 client", load(port, 1, requests, seconds, "/api/render", anatomy_body));
+    // The first frames of concurrent clients create the GL contexts they draw with (the pool grows
+    // to the peak of concurrent frames, gl_context.cpp) and compile llvmpipe's shaders for each:
+    // ~20 ms and ~150 ms once per context in a server's life. Reported on their own; the run after
+    // them is the steady state the speed goal is about.
+    std::snprintf(label, sizeof label, "anatomy, %d clients, first 2 each", clients);
+    report(label, load(port, clients, 2, seconds, "/api/render", anatomy_body));
     std::snprintf(label, sizeof label, "anatomy 640x480, %d clients", clients);
     report(label, load(port, clients, requests, seconds, "/api/render", anatomy_body));
   }
