@@ -268,7 +268,9 @@ double nearest_reachable_fraction(const EyeModel& eye, const std::function<FickA
     lo = std::move(r);
     return true;
   };
-  if (!r1.feasible && r0.violation - tol < 0 && r1.violation - tol > 0 && n > 2) {
+  // The guess needs the violation's sign change: path(1) infeasible (so its violation > tol) and
+  // path(0) feasible by its violation, not only by a degenerate A.
+  if (!r1.feasible && r0.violation - tol < 0 && n > 2) {
     double a = 0, b = 1, ga = r0.violation - tol, gb = r1.violation - tol;
     int side = 0;
     double guess = -1;
